@@ -1,0 +1,77 @@
+"""Materials: data files with sourced properties, and the :class:`Material` that evaluates them.
+
+>>> from sphablate import materials
+>>> al = materials.load("aluminium")                      # a built-in name ...
+>>> al = materials.load("my_al.yaml", overrides={"critical_temperature_K": 7500})  # ... or a path
+>>> al.reflectivity(2000.0, 1064e-9)
+
+Built-in materials live in ``sphablate/materials/data/*.yaml``; see
+:mod:`sphablate.materials.schema` for the file format.
+"""
+
+from pathlib import Path
+
+import yaml
+
+from .material import KernelParams, Material
+from .schema import FORMAT, MaterialError
+
+DATA_DIR = Path(__file__).parent / "data"
+
+__all__ = ["KernelParams", "Material", "MaterialError", "available", "load"]
+
+
+def available():
+    """Names of the built-in materials."""
+    return sorted(p.stem for p in DATA_DIR.glob("*.yaml"))
+
+
+def _read(name_or_path):
+    """The parsed YAML of a built-in name or a file path, with ``extends`` resolved."""
+    path = Path(name_or_path)
+    if path.suffix not in (".yaml", ".yml"):
+        if name_or_path not in available():
+            raise MaterialError(
+                f"material = {name_or_path!r}: not a built-in material ({', '.join(available())}) "
+                "nor a path to a .yaml file"
+            )
+        path = DATA_DIR / f"{name_or_path}.yaml"
+    if not path.is_file():
+        raise MaterialError(f"material = {str(name_or_path)!r}: no such file")
+    try:
+        doc = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as exc:
+        raise MaterialError(f"material file {path}: not valid YAML ({exc})") from None
+    if not isinstance(doc, dict):
+        raise MaterialError(f"material file {path}: must be a YAML mapping")
+    if doc.get("format") != FORMAT:
+        raise MaterialError(f"material file {path}: format = {doc.get('format')!r}, expected {FORMAT!r}")
+    parent = doc.get("extends")
+    if parent is None:
+        return doc
+    if parent == doc.get("name"):
+        raise MaterialError(f"material file {path}: extends itself")
+    base = _read(parent)
+    merged = {**base, **{k: v for k, v in doc.items() if k not in ("parameters", "tables", "solid_optics")}}
+    for section in ("parameters", "tables", "solid_optics"):
+        merged[section] = {**base.get(section, {}), **doc.get(section, {})}
+    return merged
+
+
+def load(name_or_path, overrides=None):
+    """Load a material by built-in name or file path.
+
+    Parameters
+    ----------
+    name_or_path : str or path
+        A name from :func:`available` or the path of a material YAML file.
+    overrides : dict, optional
+        New values for named ``parameters`` (e.g. ``{"critical_temperature_K": 7500}``),
+        checked like the file's own.
+
+    Raises
+    ------
+    MaterialError
+        Unknown name, unreadable or malformed file, or a bad field (named in the message).
+    """
+    return Material.from_document(_read(str(name_or_path)), overrides or {})

@@ -1,0 +1,10 @@
+"""Physical constants in SI units (CODATA 2018 exact or recommended values)."""
+
+BOLTZMANN = 1.380649e-23  # J/K, exact
+ELEMENTARY_CHARGE = 1.602176634e-19  # C, exact
+ELECTRON_MASS = 9.1093837015e-31  # kg
+VACUUM_PERMITTIVITY = 8.8541878128e-12  # F/m
+SPEED_OF_LIGHT = 299792458.0  # m/s, exact
+STEFAN_BOLTZMANN = 5.670374419e-8  # W/(m2 K4)
+ATOMIC_MASS_UNIT = 1.66053906660e-27  # kg
+PLANCK_REDUCED_EV_S = 6.582119569e-16  # hbar in eV s

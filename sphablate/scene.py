@@ -1,0 +1,615 @@
+"""Scene files: the complete description of one ablation simulation.
+
+A scene is a nested YAML mapping. Every key, its default and a one-line doc
+live in :data:`SPEC`; validation, defaults and the commented YAML printed by
+``sphablate scene --defaults`` are all generated from it.
+
+Examples
+--------
+>>> scene = Scene.from_dict({"laser": {"fluence_J_cm2": 12.9}})
+>>> scene.get("laser.fluence_J_cm2")
+12.9
+>>> scene.with_updates({"domain.dimension": 1, "domain.size_um": [10.4]}).lattice_shape
+(1, 1, 52)
+"""
+
+from __future__ import annotations
+
+import copy
+import difflib
+import json
+import math
+import re
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+__all__ = ["SPEC", "Param", "Scene", "SceneError", "load_yaml"]
+
+_SPACING_RTOL = 1e-6
+
+
+class SceneError(ValueError):
+    """An invalid scene; ``errors`` holds one message per problem."""
+
+    def __init__(self, errors: list[str] | str):
+        self.errors = [errors] if isinstance(errors, str) else list(errors)
+        super().__init__("\n".join(self.errors))
+
+
+class _Invalid(Exception):
+    """Raised by a value check; the message says what is allowed."""
+
+
+class _Loader(yaml.SafeLoader):
+    """SafeLoader that also reads ``1e-12`` and ``2E5`` as floats (as YAML 1.2 does)."""
+
+
+_Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"^[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"),
+    list("-+0123456789"),
+)
+
+
+def load_yaml(text: str) -> Any:
+    """Parse YAML like ``yaml.safe_load``, but with exponent-only floats such as ``1e-12``.
+
+    Raises
+    ------
+    yaml.YAMLError
+        If ``text`` is not valid YAML.
+    """
+    return yaml.load(text, Loader=_Loader)
+
+
+# --------------------------------------------------------------------------
+# Value checks: each has ``allowed`` (text for docs and errors) and
+# ``parse(value)`` returning the normalised value or raising _Invalid.
+# --------------------------------------------------------------------------
+
+
+def _is_number(value: Any) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
+def _fmt(value: Any) -> str:
+    """Format a value for an error message, YAML/JSON style."""
+    return json.dumps(value, default=str)
+
+
+class _Number:
+    """A real (or integer) number within optional bounds.
+
+    Parameters
+    ----------
+    low, high : float, optional
+        Bounds; open when ``low_open`` / ``high_open``.
+    unit : str
+        Unit shown in messages, e.g. ``"J/cm2"``.
+    integer : bool
+        Require an ``int`` (floats are refused).
+    nullable : bool
+        Accept ``null``.
+    """
+
+    def __init__(self, low=None, high=None, *, low_open=False, high_open=False,
+                 unit="", integer=False, nullable=False):
+        self.low, self.high = low, high
+        self.low_open, self.high_open = low_open, high_open
+        self.unit, self.integer, self.nullable = unit, integer, nullable
+
+    @property
+    def range_text(self) -> str:
+        lo = f"{'>' if self.low_open else '>='} {self.low:g}" if self.low is not None else ""
+        hi = f"{'<' if self.high_open else '<='} {self.high:g}" if self.high is not None else ""
+        text = " and ".join(part for part in (lo, hi) if part)
+        unit = f" ({self.unit})" if self.unit else ""
+        return (text + unit).strip()
+
+    @property
+    def allowed(self) -> str:
+        kind = "an integer" if self.integer else "a number"
+        text = f"{kind} {self.range_text}".strip()
+        return f"null or {text}" if self.nullable else text
+
+    def in_range(self, value: float) -> bool:
+        if self.low is not None and (value <= self.low if self.low_open else value < self.low):
+            return False
+        return self.high is None or (value < self.high if self.high_open else value <= self.high)
+
+    def parse(self, value):
+        if value is None and self.nullable:
+            return None
+        if not (isinstance(value, int) if self.integer else _is_number(value)) \
+                or isinstance(value, bool) or not math.isfinite(value):
+            raise _Invalid(f"must be {self.allowed}")
+        if not self.in_range(value):
+            raise _Invalid(f"must be {self.range_text}")
+        return int(value) if self.integer else float(value)
+
+
+class _NumberList:
+    """A list of numbers, each satisfying ``element``."""
+
+    def __init__(self, element: _Number, *, min_length: int = 0):
+        self.element, self.min_length = element, min_length
+
+    @property
+    def allowed(self) -> str:
+        size = "a non-empty list" if self.min_length else "a list"
+        return f"{size} of numbers {self.element.range_text}".strip()
+
+    def parse(self, value):
+        if not isinstance(value, list) or len(value) < self.min_length \
+                or not all(_is_number(v) and math.isfinite(v) for v in value):
+            raise _Invalid(f"must be {self.allowed}")
+        if not all(self.element.in_range(v) for v in value):
+            raise _Invalid(f"every entry must be {self.element.range_text}")
+        return [float(v) for v in value]
+
+
+class _Choice:
+    """One of a fixed set of values (bools never match ints)."""
+
+    def __init__(self, *choices):
+        self.choices = choices
+
+    @property
+    def allowed(self) -> str:
+        return "one of " + ", ".join(_fmt(c) for c in self.choices)
+
+    def parse(self, value):
+        if isinstance(value, bool) or value not in self.choices:
+            raise _Invalid(f"must be {self.allowed}")
+        return value
+
+
+class _Bool:
+    allowed = "true or false"
+
+    def parse(self, value):
+        if not isinstance(value, bool):
+            raise _Invalid(f"must be {self.allowed}")
+        return value
+
+
+class _Text:
+    allowed = "a non-empty string"
+
+    def parse(self, value):
+        if not isinstance(value, str) or not value.strip():
+            raise _Invalid(f"must be {self.allowed}")
+        return value
+
+
+class _Mapping:
+    allowed = "a mapping of names to values"
+
+    def parse(self, value):
+        if not isinstance(value, dict) or not all(isinstance(k, str) for k in value):
+            raise _Invalid(f"must be {self.allowed}")
+        return copy.deepcopy(value)
+
+
+@dataclass(frozen=True)
+class Param:
+    """One scene key: its default, a one-line doc and its value check."""
+
+    default: Any
+    doc: str
+    check: Any
+
+
+SPEC: dict[str, Any] = {
+    "material": Param("aluminium", "built-in material name or path to a material file", _Text()),
+    "material_parameters": Param(
+        {}, "overrides of the material's named parameters, e.g. {critical_temperature_K: 7500}",
+        _Mapping()),
+    "laser": {
+        "wavelength_nm": Param(515, "laser wavelength", _Number(200, 2000, unit="nm")),
+        "pulse_duration_ns": Param(10, "pulse duration tau", _Number(0, low_open=True, unit="ns")),
+        "fluence_J_cm2": Param(7.5, "pulse fluence over the irradiated area",
+                               _Number(0, unit="J/cm2")),
+        "temporal_profile": Param(
+            "zhong2024", "Eq. 12 of Zhong et al. 2024 on 0 <= t <= tau, peak at tau/2, "
+            "normalised to the fluence", _Choice("zhong2024")),
+        "spatial_profile": Param("flat", "flat top over the irradiated area", _Choice("flat")),
+        "solid_reflectivity": Param(
+            None, "null: the material's value for this wavelength",
+            _Number(0, 1, high_open=True, nullable=True)),
+    },
+    "domain": {
+        "dimension": Param(3, "1 (column), 2 (x-z slab) or 3", _Choice(1, 2, 3)),
+        "size_um": Param(
+            [4.8, 4.8, 10.4], "whole box incl. boundary layers: 1D [depth], 2D [x, depth], "
+            "3D [x, y, depth]", _NumberList(_Number(0, low_open=True, unit="um"), min_length=1)),
+        "spacing_um": Param(0.2, "particle spacing dx; each size must be a multiple of it",
+                            _Number(0, low_open=True, unit="um")),
+        "boundary_layers": Param(2, "thermal sink particle layers at 300 K on the sides and bottom",
+                                 _Number(0, integer=True)),
+        "smoothing_length_ratio": Param(1.5, "smoothing length h / dx",
+                                        _Number(1.0, 2.5, low_open=True)),
+    },
+    "physics": {
+        "evaporation": Param(True, "surface evaporation", _Bool()),
+        "phase_explosion": Param(True, "phase explosion removal", _Bool()),
+        "temperature_dependent_properties": Param(
+            True, "false: the material's 300 K values throughout", _Bool()),
+        "fresnel_reflectivity": Param(True, "false: solid reflectivity throughout", _Bool()),
+        "dielectric_transition": Param(True, "k = 2000 W/(m K) above 0.8 Tc", _Bool()),
+        "heat_loss": Param(True, "heat loss at the free surface", _Bool()),
+        "density_in_conduction": Param("temperature", "density used in heat conduction",
+                                       _Choice("temperature", "lattice")),
+    },
+    "numerics": {
+        "max_time_step_s": Param(5.0e-12, "upper bound of the time step",
+                                 _Number(0, low_open=True, unit="s")),
+        "max_temperature_change_K": Param(30, "largest temperature change per step",
+                                          _Number(0, low_open=True, unit="K")),
+        "max_mass_loss_fraction": Param(1.0e-3, "largest mass fraction a particle loses per step",
+                                        _Number(0, 1, low_open=True)),
+        "end_time_ns": Param(None, "null: the pulse duration",
+                             _Number(0, low_open=True, unit="ns", nullable=True)),
+        "surface_detection": Param("voxel", "free-surface particle detection",
+                                   _Choice("voxel", "divergence")),
+    },
+    "output": {
+        "probe_depths_um": Param([0.0, 0.2, 0.4, 0.6, 0.8],
+                                 "depths below the initial surface with temperature histories; "
+                                 "< box depth", _NumberList(_Number(0, unit="um"))),
+        "snapshot_times_ns": Param([], "times of full particle snapshots; <= end time",
+                                   _NumberList(_Number(0, unit="ns"))),
+        "history_interval_ns": Param(None, "null: end time / 500",
+                                     _Number(0, low_open=True, unit="ns", nullable=True)),
+    },
+}
+
+
+# --------------------------------------------------------------------------
+# Nested-dict helpers
+# --------------------------------------------------------------------------
+
+
+def _defaults(spec: dict) -> dict:
+    return {key: _defaults(item) if isinstance(item, dict) else copy.deepcopy(item.default)
+            for key, item in spec.items()}
+
+
+def _merge(base: dict, updates: dict) -> dict:
+    """Deep copy of ``base`` with ``updates`` merged in (mappings merge, others replace)."""
+    merged = copy.deepcopy(base)
+    for key, value in updates.items():
+        if isinstance(value, dict) and isinstance(merged.get(key), dict):
+            merged[key] = _merge(merged[key], value)
+        else:
+            merged[key] = copy.deepcopy(value)
+    return merged
+
+
+def _undot(updates: dict) -> dict:
+    """Turn ``{"a.b": 1}`` into ``{"a": {"b": 1}}`` (keys without dots are kept)."""
+    nested: dict = {}
+    for key, value in updates.items():
+        *sections, leaf = str(key).split(".")
+        nested = _merge(nested, _nest(sections, {leaf: value}))
+    return nested
+
+
+def _nest(sections: list[str], leaf: dict) -> dict:
+    for section in reversed(sections):
+        leaf = {section: leaf}
+    return leaf
+
+
+# --------------------------------------------------------------------------
+# Validation
+# --------------------------------------------------------------------------
+
+
+def _error(key: str, value: Any, problem: str) -> str:
+    return f"{key} = {_fmt(value)}: {problem}"
+
+
+def _check_fields(spec: dict, raw: dict, prefix: str = "") -> tuple[dict, list[str]]:
+    """Check every key of ``raw`` against ``spec``; return normalised data and errors."""
+    data, errors = {}, []
+    for key in raw:
+        if key not in spec:
+            errors.append(_unknown_key(prefix, key, raw[key], spec))
+    for key, item in spec.items():
+        dotted, value = prefix + key, raw[key]
+        if isinstance(item, dict):
+            if isinstance(value, dict):
+                data[key], sub_errors = _check_fields(item, value, dotted + ".")
+                errors += sub_errors
+            else:
+                errors.append(_error(dotted, value, f"must be a mapping of {key} settings"))
+            continue
+        try:
+            data[key] = item.check.parse(value)
+        except _Invalid as exc:
+            errors.append(_error(dotted, value, str(exc)))
+    return data, errors
+
+
+def _unknown_key(prefix: str, key: Any, value: Any, spec: dict) -> str:
+    close = difflib.get_close_matches(str(key), list(spec), n=1)
+    hint = f"did you mean {prefix}{close[0]}?" if close else \
+        "allowed keys: " + ", ".join(prefix + k for k in spec)
+    return _error(f"{prefix}{key}", value, f"unknown key; {hint}")
+
+
+def _lookup(data: dict, dotted: str) -> Any:
+    """Value at a dotted key such as ``"laser.fluence_J_cm2"``; KeyError if absent."""
+    value = data
+    for part in dotted.split("."):
+        if not isinstance(value, dict) or part not in value:
+            raise KeyError(dotted)
+        value = value[part]
+    return value
+
+
+def _has(data: dict, dotted: str) -> bool:
+    try:
+        _lookup(data, dotted)
+    except KeyError:
+        return False
+    return True
+
+
+def _spacings_per_side(domain: dict) -> list[float]:
+    """Each box side divided by the particle spacing (an integer when valid)."""
+    return [side / domain["spacing_um"] for side in domain["size_um"]]
+
+
+def _check_domain(data: dict) -> list[str]:
+    domain = data["domain"]
+    size, spacing, layers = domain["size_um"], domain["spacing_um"], domain["boundary_layers"]
+    axes = {1: "[depth]", 2: "[x, depth]", 3: "[x, y, depth]"}[domain["dimension"]]
+    if len(size) != domain["dimension"]:
+        return [_error("domain.size_um", size,
+                       f"a {domain['dimension']}D scene takes size_um: {axes}")]
+    if spacing > min(size):
+        return [_error("domain.spacing_um", spacing,
+                       f"must not exceed the smallest box side ({min(size):g} um)")]
+    ratios = _spacings_per_side(domain)
+    off = [side for side, n in zip(size, ratios) if abs(n - round(n)) > _SPACING_RTOL * n]
+    if off:
+        return [_error("domain.size_um", size,
+                       f"each size must be an integer multiple of domain.spacing_um = "
+                       f"{spacing:g} (not: {', '.join(f'{s:g}' for s in off)})")]
+    *lateral, depth = counts = [round(n) for n in ratios]
+    if any(n - 2 * layers < 1 for n in lateral) or depth - layers < 1:
+        return [_error("domain.boundary_layers", layers,
+                       f"leaves no interior particle in a box of "
+                       f"{' x '.join(map(str, counts))} particles {axes} (needs "
+                       "n - 2*layers >= 1 on lateral axes and n - layers >= 1 in depth)")]
+    return []
+
+
+def _check_probes(data: dict) -> list[str]:
+    depth, probes = data["domain"]["size_um"][-1], data["output"]["probe_depths_um"]
+    deep = [d for d in probes if d >= depth]
+    if not deep:
+        return []
+    return [_error("output.probe_depths_um", probes,
+                   f"every depth must be < the box depth {depth:g} um "
+                   f"(not: {', '.join(f'{d:g}' for d in deep)})")]
+
+
+def _check_snapshots(data: dict) -> list[str]:
+    end_ns, times = _end_time_ns(data), data["output"]["snapshot_times_ns"]
+    late = [t for t in times if t > end_ns]
+    if not late:
+        return []
+    return [_error("output.snapshot_times_ns", times,
+                   f"every time must be <= the end time {end_ns:g} ns "
+                   f"(not: {', '.join(f'{t:g}' for t in late)})")]
+
+
+def _check_material(data: dict) -> list[str]:
+    """Load the material, then with its overrides, to check both."""
+    from sphablate import materials
+
+    checks = [("material", {})]
+    if data["material_parameters"]:
+        checks.append(("material_parameters", {"overrides": data["material_parameters"]}))
+    for key, kwargs in checks:
+        try:
+            materials.load(data["material"], **kwargs)
+        except materials.MaterialError as exc:
+            message = str(exc)
+            return [message if message.startswith(key) else _error(key, data[key], message)]
+    return []
+
+
+def _end_time_ns(data: dict) -> float:
+    end = data["numerics"]["end_time_ns"]
+    return data["laser"]["pulse_duration_ns"] if end is None else end
+
+
+# Checks across keys, each run only when the keys it reads are individually valid.
+_CROSS_CHECKS = (
+    (("domain.dimension", "domain.size_um", "domain.spacing_um", "domain.boundary_layers"),
+     _check_domain),
+    (("domain.size_um", "output.probe_depths_um"), _check_probes),
+    (("laser.pulse_duration_ns", "numerics.end_time_ns", "output.snapshot_times_ns"),
+     _check_snapshots),
+    (("material", "material_parameters"), _check_material),
+)
+
+
+def _validate(raw: Any) -> dict:
+    """Merge ``raw`` over the defaults and check it all; raise one SceneError listing every problem."""
+    if not isinstance(raw, dict):
+        raise SceneError(f"a scene must be a mapping of keys to values, not {_fmt(raw)}")
+    data, errors = _check_fields(SPEC, _merge(_defaults(SPEC), raw))
+    for keys, check in _CROSS_CHECKS:
+        if all(_has(data, key) for key in keys):
+            errors += check(data)
+    if errors:
+        raise SceneError(errors)
+    return data
+
+
+# --------------------------------------------------------------------------
+# YAML output
+# --------------------------------------------------------------------------
+
+
+def _yaml_scalar(value: Any) -> str:
+    """One value as inline (flow-style) YAML."""
+    text = yaml.safe_dump(value, default_flow_style=True, width=float("inf"))
+    return text.removesuffix("\n...\n").strip()
+
+
+def _rows(spec: dict, data: dict, indent: str = "") -> list[tuple[str, str]]:
+    """(``key: value`` text, comment) rows for a section, recursively."""
+    rows = []
+    for key, item in spec.items():
+        if isinstance(item, dict):
+            rows.append((f"{indent}{key}:", ""))
+            rows += _rows(item, data[key], indent + "  ")
+        else:
+            rows.append((f"{indent}{key}: {_yaml_scalar(data[key])}",
+                         f"{item.doc}; {item.check.allowed}"))
+    return rows
+
+
+def _commented_yaml(data: dict) -> str:
+    """The complete scene as YAML with each key's doc as a trailing comment."""
+    rows = _rows(SPEC, data)
+    width = max(len(text) for text, comment in rows if comment)
+    lines = ["# sphablate scene (all keys; `sphablate scene --defaults` lists the defaults)"]
+    lines += [f"{text:<{width}}  # {comment}" if comment else text for text, comment in rows]
+    return "\n".join(lines) + "\n"
+
+
+# --------------------------------------------------------------------------
+# Scene
+# --------------------------------------------------------------------------
+
+
+class Scene:
+    """A complete, validated scene.
+
+    Build one with :meth:`from_yaml`, :meth:`from_dict` or :meth:`defaults`;
+    derive variants with :meth:`with_updates`. A scene is never modified in place.
+
+    Parameters
+    ----------
+    raw : dict
+        Possibly partial nested scene, merged over the defaults.
+
+    Raises
+    ------
+    SceneError
+        Listing every problem, one per line.
+    """
+
+    def __init__(self, raw: dict):
+        self._data = _validate(raw)
+
+    # construction --------------------------------------------------------
+
+    @classmethod
+    def defaults(cls) -> "Scene":
+        """The default scene."""
+        return cls({})
+
+    @classmethod
+    def from_dict(cls, raw: dict) -> "Scene":
+        """Scene from a (possibly partial) nested dict merged over the defaults."""
+        return cls(raw)
+
+    @classmethod
+    def from_yaml(cls, path: str | Path) -> "Scene":
+        """Scene from a YAML file (a possibly partial mapping).
+
+        Raises
+        ------
+        FileNotFoundError
+            If ``path`` does not exist.
+        SceneError
+            If the file is not YAML, not a mapping, or the scene is invalid.
+        """
+        path = Path(path)
+        try:
+            raw = load_yaml(path.read_text(encoding="utf-8"))
+        except yaml.YAMLError as exc:
+            raise SceneError(f"{path}: not valid YAML: " + " ".join(str(exc).split())) from None
+        if not isinstance(raw, dict):
+            raise SceneError(f"{path}: a scene file must be a mapping of keys to values, "
+                             f"not {_fmt(raw)}")
+        return cls(raw)
+
+    def with_updates(self, updates: dict) -> "Scene":
+        """A new validated scene with ``updates`` applied.
+
+        Parameters
+        ----------
+        updates : dict
+            Nested dicts and/or dotted keys, e.g. ``{"laser.fluence_J_cm2": 12.9}``
+            or ``{"laser": {"fluence_J_cm2": 12.9}}``. Mappings merge; other
+            values replace.
+        """
+        return Scene(_merge(self._data, _undot(updates)))
+
+    # access --------------------------------------------------------------
+
+    @property
+    def data(self) -> dict:
+        """The complete nested scene as plain Python types (a copy)."""
+        return copy.deepcopy(self._data)
+
+    def get(self, dotted: str) -> Any:
+        """Value at a dotted key, e.g. ``scene.get("laser.fluence_J_cm2")``; KeyError if unknown."""
+        return copy.deepcopy(_lookup(self._data, dotted))
+
+    def to_yaml(self) -> str:
+        """The complete scene as commented YAML; :meth:`from_yaml` reads it back equal."""
+        return _commented_yaml(self._data)
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Scene):
+            return NotImplemented
+        return self._data == other._data
+
+    __hash__ = None
+
+    def __repr__(self) -> str:
+        laser, domain = self._data["laser"], self._data["domain"]
+        return (f"Scene(material={self._data['material']!r}, {domain['dimension']}D, "
+                f"fluence={laser['fluence_J_cm2']:g} J/cm2, "
+                f"pulse={laser['pulse_duration_ns']:g} ns)")
+
+    # derived quantities --------------------------------------------------
+
+    @property
+    def end_time_s(self) -> float:
+        """Simulated end time (s): ``numerics.end_time_ns``, else the pulse duration."""
+        return _end_time_ns(self._data) * 1e-9
+
+    @property
+    def history_interval_s(self) -> float:
+        """Interval of recorded histories (s): ``output.history_interval_ns``, else end time / 500."""
+        interval_ns = self._data["output"]["history_interval_ns"]
+        return self.end_time_s / 500 if interval_ns is None else interval_ns * 1e-9
+
+    @property
+    def spacing_m(self) -> float:
+        """Particle spacing dx (m)."""
+        return self._data["domain"]["spacing_um"] * 1e-6
+
+    @property
+    def lattice_shape(self) -> tuple[int, int, int]:
+        """Particles per axis (nx, ny, nz) including boundary layers; 1 on unused axes.
+
+        1D: (1, 1, nz); 2D: (nx, 1, nz); 3D: (nx, ny, nz).
+        """
+        *lateral, nz = (round(n) for n in _spacings_per_side(self._data["domain"]))
+        nx, ny = (lateral + [1, 1])[:2]
+        return nx, ny, nz
