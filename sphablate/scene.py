@@ -123,8 +123,8 @@ class _Number:
     def parse(self, value):
         if value is None and self.nullable:
             return None
-        if not (isinstance(value, int) if self.integer else _is_number(value)) \
-                or isinstance(value, bool) or not math.isfinite(value):
+        right_kind = isinstance(value, int) if self.integer else _is_number(value)
+        if isinstance(value, bool) or not right_kind or not math.isfinite(value):
             raise _Invalid(f"must be {self.allowed}")
         if not self.in_range(value):
             raise _Invalid(f"must be {self.range_text}")
@@ -168,6 +168,8 @@ class _Choice:
 
 
 class _Bool:
+    """``true`` or ``false`` (0 and 1 are refused)."""
+
     allowed = "true or false"
 
     def parse(self, value):
@@ -177,6 +179,8 @@ class _Bool:
 
 
 class _Text:
+    """A non-empty string."""
+
     allowed = "a non-empty string"
 
     def parse(self, value):
@@ -186,6 +190,8 @@ class _Text:
 
 
 class _Mapping:
+    """A mapping with string keys (its values are checked by whoever uses them)."""
+
     allowed = "a mapping of names to values"
 
     def parse(self, value):
@@ -218,7 +224,7 @@ SPEC: dict[str, Any] = {
             "normalised to the fluence", _Choice("zhong2024")),
         "spatial_profile": Param("flat", "flat top over the irradiated area", _Choice("flat")),
         "solid_reflectivity": Param(
-            None, "null: the material's value for this wavelength",
+            None, "solid reflectivity R; null: the material's value for this wavelength",
             _Number(0, 1, high_open=True, nullable=True)),
     },
     "domain": {
@@ -237,9 +243,12 @@ SPEC: dict[str, Any] = {
         "evaporation": Param(True, "surface evaporation", _Bool()),
         "phase_explosion": Param(True, "phase explosion removal", _Bool()),
         "temperature_dependent_properties": Param(
-            True, "false: the material's 300 K values throughout", _Bool()),
-        "fresnel_reflectivity": Param(True, "false: solid reflectivity throughout", _Bool()),
-        "dielectric_transition": Param(True, "k = 2000 W/(m K) above 0.8 Tc", _Bool()),
+            True, "temperature-dependent properties; false: the 300 K values throughout", _Bool()),
+        "fresnel_reflectivity": Param(
+            True, "Fresnel reflectivity of the heated surface; false: solid reflectivity throughout",
+            _Bool()),
+        "dielectric_transition": Param(True, "dielectric transition: k = 2000 W/(m K) above 0.8 Tc",
+                                       _Bool()),
         "heat_loss": Param(True, "heat loss at the free surface", _Bool()),
         "density_in_conduction": Param("temperature", "density used in heat conduction",
                                        _Choice("temperature", "lattice")),
@@ -251,7 +260,7 @@ SPEC: dict[str, Any] = {
                                           _Number(0, low_open=True, unit="K")),
         "max_mass_loss_fraction": Param(1.0e-3, "largest mass fraction a particle loses per step",
                                         _Number(0, 1, low_open=True)),
-        "end_time_ns": Param(None, "null: the pulse duration",
+        "end_time_ns": Param(None, "simulated end time; null: the pulse duration",
                              _Number(0, low_open=True, unit="ns", nullable=True)),
         "surface_detection": Param("voxel", "free-surface particle detection",
                                    _Choice("voxel", "divergence")),
@@ -262,7 +271,7 @@ SPEC: dict[str, Any] = {
                                  "< box depth", _NumberList(_Number(0, unit="um"))),
         "snapshot_times_ns": Param([], "times of full particle snapshots; <= end time",
                                    _NumberList(_Number(0, unit="ns"))),
-        "history_interval_ns": Param(None, "null: end time / 500",
+        "history_interval_ns": Param(None, "interval of recorded histories; null: end time / 500",
                                      _Number(0, low_open=True, unit="ns", nullable=True)),
     },
 }
@@ -483,7 +492,8 @@ def _commented_yaml(data: dict) -> str:
     """The complete scene as YAML with each key's doc as a trailing comment."""
     rows = _rows(SPEC, data)
     width = max(len(text) for text, comment in rows if comment)
-    lines = ["# sphablate scene (all keys; `sphablate scene --defaults` lists the defaults)"]
+    lines = ["# sphablate scene: every key with its doc and allowed values. A scene file may give",
+             "# only some keys; the rest take their defaults (`sphablate scene --defaults`)."]
     lines += [f"{text:<{width}}  # {comment}" if comment else text for text, comment in rows]
     return "\n".join(lines) + "\n"
 

@@ -1,0 +1,256 @@
+"""The ``sphablate`` command line.
+
+Exit codes: 0 success, 2 bad input (invalid scene or material, missing file,
+bad option), 130 interrupted; other failures raise with a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+from typing import TextIO
+
+import yaml
+
+from sphablate.scene import Scene, SceneError, load_yaml
+
+EXIT_OK, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 2, 130
+
+_SET_HELP = ("override one scene key (repeatable); the value is read as YAML, e.g. "
+             "--set laser.fluence_J_cm2=12.9 --set physics.evaporation=false "
+             "--set domain.size_um=[10.4]")
+
+
+class InputError(Exception):
+    """Bad command-line input that is not a scene problem (reported with exit code 2)."""
+
+
+# --------------------------------------------------------------------------
+# --set parsing and scene loading
+# --------------------------------------------------------------------------
+
+
+def _assignment(text: str) -> tuple[str, object]:
+    """Parse ``KEY=VALUE`` with VALUE read as YAML (argparse ``type``)."""
+    key, sep, value = text.partition("=")
+    if not sep or not key.strip():
+        raise argparse.ArgumentTypeError(f"{text!r}: expected KEY=VALUE, e.g. laser.fluence_J_cm2=12.9")
+    try:
+        return key.strip(), load_yaml(value)
+    except yaml.YAMLError:
+        raise argparse.ArgumentTypeError(f"{text!r}: the value is not valid YAML") from None
+
+
+def _load_scene(path: str | None, assignments: list[tuple[str, object]]) -> Scene:
+    """The scene in ``path`` (the defaults if None) with the ``--set`` assignments applied."""
+    scene = Scene.defaults() if path is None else Scene.from_yaml(path)
+    return scene.with_updates(dict(assignments)) if assignments else scene
+
+
+# --------------------------------------------------------------------------
+# progress display
+# --------------------------------------------------------------------------
+
+
+class Progress:
+    """Progress callback for :func:`sphablate.solver.simulate`.
+
+    On a terminal, redraws one line (at most every ``redraw_s`` of wall time);
+    otherwise prints a plain line each time another ~10% of the simulated time
+    has passed.
+
+    Parameters
+    ----------
+    stream : file
+        Where to write, normally ``sys.stderr``.
+    redraw_s : float
+        Minimum wall time between terminal redraws (s).
+    """
+
+    BAR_WIDTH = 20
+
+    def __init__(self, stream: TextIO, redraw_s: float = 0.1):
+        self.stream, self.redraw_s = stream, redraw_s
+        self.tty = stream.isatty()
+        self._last_draw = -float("inf")
+        self._next_fraction = 0.1
+        self._drawn = False
+
+    def __call__(self, time_s: float, end_time_s: float, n_steps: int, depth_m: float) -> None:
+        """Report the state after a step.
+
+        Parameters
+        ----------
+        time_s, end_time_s : float
+            Simulated time and end time (s).
+        n_steps : int
+            Steps taken so far.
+        depth_m : float
+            Current ablation depth (m).
+        """
+        fraction = min(max(time_s / end_time_s, 0.0), 1.0) if end_time_s > 0 else 1.0
+        status = (f"{time_s * 1e9:.2f}/{end_time_s * 1e9:.2f} ns  steps {n_steps}  "
+                  f"depth {depth_m * 1e6:.3f} um")
+        if self.tty:
+            now = time.monotonic()
+            if now - self._last_draw >= self.redraw_s or fraction >= 1.0:
+                filled = round(fraction * self.BAR_WIDTH)
+                bar = "#" * filled + "." * (self.BAR_WIDTH - filled)
+                self.stream.write(f"\r[{bar}] {status}")
+                self.stream.flush()
+                self._last_draw, self._drawn = now, True
+        elif fraction >= self._next_fraction:
+            self.stream.write(f"{fraction:4.0%}  {status}\n")
+            self.stream.flush()
+            self._next_fraction = (int(fraction * 10 + 1e-9) + 1) / 10
+
+    def close(self) -> None:
+        """End the terminal line, if one was drawn."""
+        if self._drawn:
+            self.stream.write("\n")
+            self._drawn = False
+
+
+# --------------------------------------------------------------------------
+# subcommands
+# --------------------------------------------------------------------------
+
+
+def _cmd_scene(args: argparse.Namespace) -> int:
+    scene = _load_scene(None if args.defaults else args.check, args.set)
+    sys.stdout.write(scene.to_yaml())
+    return EXIT_OK
+
+
+def _set_threads(n: int) -> None:
+    """Set numba's thread count after checking 1 <= n <= numba.config.NUMBA_NUM_THREADS."""
+    import numba
+
+    limit = numba.config.NUMBA_NUM_THREADS
+    if not 1 <= n <= limit:
+        raise InputError(f"--threads {n}: must be between 1 and {limit} "
+                         "(numba.config.NUMBA_NUM_THREADS)")
+    numba.set_num_threads(n)
+
+
+def _cmd_run(args: argparse.Namespace) -> int:
+    scene = _load_scene(args.scene, args.set)
+    if args.threads is not None:
+        _set_threads(args.threads)
+    from sphablate.io import write_netcdf_atomic
+    from sphablate.solver import simulate
+
+    progress = None if args.quiet else Progress(sys.stderr)
+    try:
+        ds = simulate(scene, progress=progress)
+    finally:
+        if progress is not None:
+            progress.close()
+    write_netcdf_atomic(ds, args.output)
+    if not args.quiet:
+        print(f"wrote {args.output}: ablation depth {ds['ablation_depth'].item() * 1e6:.3f} um, "
+              f"{ds.attrs['n_steps']} steps, wall time {ds.attrs['wall_time_s']:.1f} s",
+              file=sys.stderr)
+    return EXIT_OK
+
+
+# --------------------------------------------------------------------------
+# parser and entry point
+# --------------------------------------------------------------------------
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser; each subcommand stores its handler in ``func``."""
+    parser = argparse.ArgumentParser(
+        prog="sphablate",
+        description="SPH simulation of nanosecond pulsed laser ablation.",
+        epilog="examples:\n"
+               "  sphablate scene --defaults > scene.yaml\n"
+               "  sphablate scene --check scene.yaml --set laser.fluence_J_cm2=12.9\n"
+               "  sphablate run scene.yaml -o results/run.nc --threads 4\n\n"
+               "exit codes: 0 success, 2 bad input, 130 interrupted",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    scene = commands.add_parser(
+        "scene", help="print the default scene, or check a scene file",
+        description="Print the complete default scene as commented YAML, or validate a "
+                    "scene file and print it fully resolved (defaults filled in).",
+        epilog="examples:\n"
+               "  sphablate scene --defaults > scene.yaml\n"
+               "  sphablate scene --check scene.yaml\n"
+               "  sphablate scene --check scene.yaml --set domain.dimension=1 "
+               "--set domain.size_um=[10.4]",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    which = scene.add_mutually_exclusive_group(required=True)
+    which.add_argument("--defaults", action="store_true", help="print the default scene")
+    which.add_argument("--check", metavar="FILE", help="validate FILE and print the resolved scene")
+    scene.add_argument("--set", action="append", default=[], type=_assignment,
+                       metavar="KEY=VALUE", help=_SET_HELP)
+    scene.set_defaults(func=_cmd_scene)
+
+    run = commands.add_parser(
+        "run", help="run a simulation and write a NetCDF file",
+        description="Validate the scene, run the simulation and write the results to a "
+                    "NetCDF file. The output appears only when the run succeeds.",
+        epilog="examples:\n"
+               "  sphablate run scene.yaml -o out.nc\n"
+               "  sphablate run scene.yaml -o out.nc --set laser.fluence_J_cm2=12.9 "
+               "--set physics.evaporation=false\n"
+               "  sphablate run scene.yaml -o out.nc --quiet --threads 2",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    run.add_argument("scene", metavar="SCENE.yaml", help="scene file (partial scenes are "
+                     "completed with the defaults; see `sphablate scene --defaults`)")
+    run.add_argument("-o", "--output", required=True, type=Path, metavar="OUT.nc",
+                     help="NetCDF file to write (parent directories are created)")
+    run.add_argument("--set", action="append", default=[], type=_assignment,
+                     metavar="KEY=VALUE", help=_SET_HELP)
+    run.add_argument("--quiet", action="store_true", help="no progress display and no summary")
+    run.add_argument("--threads", type=int, metavar="N",
+                     help="numba threads, 1 <= N <= NUMBA_NUM_THREADS (default: numba's)")
+    run.set_defaults(func=_cmd_run)
+    return parser
+
+
+def _input_errors() -> tuple[type[BaseException], ...]:
+    """Exception types reported as bad input (exit code 2)."""
+    from sphablate.materials import MaterialError
+
+    return SceneError, MaterialError, InputError, FileNotFoundError
+
+
+def _describe(exc: BaseException) -> str:
+    if isinstance(exc, FileNotFoundError):
+        return f"{exc.filename}: {exc.strerror}"
+    return str(exc)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the command line; return the exit code.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        Arguments without the program name (default: ``sys.argv[1:]``).
+    """
+    args = build_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except KeyboardInterrupt:
+        print("sphablate: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except Exception as exc:
+        if not isinstance(exc, _input_errors()):
+            raise
+        for line in _describe(exc).splitlines():
+            print(f"sphablate: error: {line}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+
+
+if __name__ == "__main__":
+    sys.exit(main())

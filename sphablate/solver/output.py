@@ -1,0 +1,113 @@
+"""The self-describing result of one run: an xarray Dataset with CF-style attributes.
+
+Scalars: ablation_depth (beam axis), ablation_depth_mean (irradiated area),
+depth_phase_explosion, depth_evaporation, peak_surface_temperature,
+absorbed_energy, energy_balance_error. On ``time``: depth, surface_temperature,
+reflectivity, intensity; temperature_probe on (time, probe_depth). On
+(snapshot_time, particle) when snapshots were asked for: x, y, z, temperature,
+state, mass_fraction. Attributes: the full scene (YAML), package version, git
+commit, lattice and run statistics.
+
+The energy audit [J m-2 of irradiated area] closes as
+
+    absorbed - surface_loss - evaporation_latent
+        = enthalpy_change + evaporation_sensible + ejected_enthalpy + boundary_sink
+
+and ``energy_balance_error`` is (left - right) / absorbed.
+"""
+
+import numpy as np
+import xarray as xr
+
+from .lattice import ACTIVE, BOUNDARY, EJECTED, EVAPORATED
+from .step import ABSORBED, EJECTED_H, EVAP_LATENT, EVAP_SENSIBLE, INCIDENT, LOSS, SINK
+
+
+def _var(dims, values, units, long_name, **extra):
+    return xr.Variable(dims, np.asarray(values), {"units": units, "long_name": long_name, **extra})
+
+
+def energy_audit(run):
+    """The audit terms [J m-2 of irradiated area] and the relative balance error."""
+    area = run.lattice.irradiated_columns.size * run.lattice.column_area
+    a = run.audit / area
+    terms = {
+        "incident_energy": a[INCIDENT], "absorbed_energy": a[ABSORBED], "surface_loss_energy": a[LOSS],
+        "evaporation_latent_energy": a[EVAP_LATENT], "evaporation_sensible_energy": a[EVAP_SENSIBLE],
+        "ejected_enthalpy": a[EJECTED_H], "boundary_sink_energy": a[SINK],
+        "enthalpy_change": run.enthalpy_inventory() / area,
+    }
+    left = terms["absorbed_energy"] - terms["surface_loss_energy"] - terms["evaporation_latent_energy"]
+    right = (terms["enthalpy_change"] + terms["evaporation_sensible_energy"] + terms["ejected_enthalpy"]
+             + terms["boundary_sink_energy"])
+    scale = max(abs(terms["absorbed_energy"]), abs(left), abs(right), 1e-300)
+    return terms, (left - right) / scale
+
+
+def _count_pairs(lattice):
+    """Unique neighbour pairs of the initial lattice within the kernel support."""
+    nx, ny, nz = lattice.shape
+    offsets = lattice.stencil[0]
+    n = 0
+    for ox, oy, oz in offsets:
+        n += max(nx - abs(ox), 0) * max(ny - abs(oy), 0) * max(nz - abs(oz), 0)
+    return n // 2
+
+
+def build_dataset(run, hist_t, history, probes, snap_t, snapshots, provenance):
+    """Assemble the Dataset of a finished :class:`~sphablate.solver.run.Run`."""
+    total, pe, evap = run.column_depths()
+    mean_total = run.column_depths(run.lattice.irradiated_columns)[0]
+    terms, error = energy_audit(run)
+    data = {
+        "ablation_depth": _var((), total.mean(), "m", "ablation depth on the beam axis at the end of the run"),
+        "ablation_depth_mean": _var((), mean_total.mean(), "m", "ablation depth averaged over the irradiated area"),
+        "depth_phase_explosion": _var((), pe.mean(), "m", "part of the axis depth removed by phase explosion"),
+        "depth_evaporation": _var((), evap.mean(), "m", "part of the axis depth removed by evaporation"),
+        "peak_surface_temperature": _var((), max(history["surface_temperature"]), "K",
+                                         "highest surface temperature on the beam axis"),
+        "energy_balance_error": _var((), error, "1", "relative error of the energy audit"),
+        "depth": _var(("time",), history["depth"], "m", "ablation depth on the beam axis"),
+        "surface_temperature": _var(("time",), history["surface_temperature"], "K",
+                                    "temperature of the surface particle on the beam axis"),
+        "reflectivity": _var(("time",), history["reflectivity"], "1", "reflectivity of the surface particle on the beam axis"),
+        "intensity": _var(("time",), history["intensity"], "W m-2", "incident laser intensity (before reflection)"),
+        "temperature_probe": _var(("time", "probe_depth"), np.array(history["probe"]).reshape(len(hist_t), -1), "K",
+                                  "temperature on the beam axis at a fixed initial depth"),
+    }
+    for name, value in terms.items():
+        data[name] = _var((), value, "J m-2", name.replace("_", " ") + " per irradiated area (energy audit)")
+    coords = {
+        "time": _var(("time",), hist_t, "s", "simulated time"),
+        "probe_depth": _var(("probe_depth",), probes, "m", "initial depth below the surface"),
+    }
+    if snapshots:
+        coords["snapshot_time"] = _var(("snapshot_time",), snap_t, "s", "time of the particle snapshot")
+        coords["particle"] = _var(("particle",), np.arange(run.lattice.n_particles), "1", "particle number")
+        labels = {"x": ("m", "particle x position"), "y": ("m", "particle y position"),
+                  "z": ("m", "particle z position (0 at the initial surface, up is positive)"),
+                  "temperature": ("K", "particle temperature"),
+                  "mass_fraction": ("1", "remaining mass over initial mass")}
+        for name, (units, long_name) in labels.items():
+            data[name] = _var(("snapshot_time", "particle"), np.stack([s[name] for s in snapshots]), units, long_name)
+        data["state"] = _var(("snapshot_time", "particle"), np.stack([s["state"] for s in snapshots]).astype(np.int8),
+                             "1", "particle state", flag_values=np.array([ACTIVE, BOUNDARY, EJECTED, EVAPORATED], np.int8),
+                             flag_meanings="active boundary ejected evaporated")
+    lat = run.lattice
+    attrs = {
+        "title": "sphablate SPH laser-ablation run",
+        "scene": run.scene.to_yaml(),
+        "material": run.material.name,
+        "critical_temperature_K": run.material.critical_temperature,
+        "solid_reflectivity": run.solid_reflectivity,
+        "n_particles": lat.n_particles,
+        "n_neighbour_pairs": _count_pairs(lat),
+        "n_steps": run.n_steps,
+        "h_over_dx": lat.h_over_dx,
+        "laplacian_moment": lat.laplacian_moment,
+        "depth_definition": "initial surface to current surface on the beam axis: spacing per removed particle "
+                            "plus spacing x (1 - mass fraction) of the partially evaporated surface particle",
+        "Conventions": "CF-1.8",
+        **provenance,
+    }
+    return xr.Dataset(data, coords=coords, attrs=attrs)

@@ -1,0 +1,187 @@
+"""Drive one scene: build the lattice and material, step through the output times, collect results."""
+
+import subprocess
+import time
+from pathlib import Path
+
+import numba
+import numpy as np
+
+from .. import __version__, materials
+from ..physics.optics import reflectivity
+from . import output
+from .lattice import ACTIVE, EJECTED, EVAPORATED, Lattice
+from .step import N_AUDIT, OK, StepConfig, advance
+
+STEPS_PER_CALL = 500  # steps between progress reports
+
+
+class SimulationError(RuntimeError):
+    """The run produced non-finite values; the message names the particle and its state."""
+
+
+def _git_commit():
+    try:
+        out = subprocess.run(["git", "rev-parse", "HEAD"], cwd=Path(__file__).parent, capture_output=True,
+                             text=True, timeout=5)
+        return out.stdout.strip() if out.returncode == 0 else "unknown"
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+
+
+class Run:
+    """The mutable state of one simulation of a :class:`sphablate.scene.Scene`."""
+
+    def __init__(self, scene):
+        self.scene = scene
+        d = scene.data
+        dom, las, phy, num = d["domain"], d["laser"], d["physics"], d["numerics"]
+        self.material = materials.load(d["material"], d.get("material_parameters") or {}).with_options(
+            dielectric_transition=phy["dielectric_transition"],
+            constant_properties=not phy["temperature_dependent_properties"],
+        )
+        self.lattice = Lattice(tuple(scene.lattice_shape), scene.spacing_m, dom["dimension"],
+                               dom["boundary_layers"], dom["smoothing_length_ratio"])
+        lat, mat = self.lattice, self.material
+        self.wavelength = las["wavelength_nm"] * 1e-9
+        solid_R = las["solid_reflectivity"]
+        self.solid_reflectivity = float(mat.solid_reflectivity(self.wavelength) if solid_R is None else solid_R)
+        rho0 = float(mat.density(300.0))
+        nx, ny, nz = lat.shape
+        self.cfg = StepConfig(
+            nx=nx, ny=ny, nz=nz, dimension=lat.dimension, boundary_layers=lat.boundary_layers,
+            wavelength=self.wavelength, solid_reflectivity=self.solid_reflectivity,
+            fluence=las["fluence_J_cm2"] * 1e4, duration=las["pulse_duration_ns"] * 1e-9,
+            fresnel=phy["fresnel_reflectivity"], evaporation=phy["evaporation"],
+            phase_explosion=phy["phase_explosion"], heat_loss=phy["heat_loss"],
+            lattice_density=phy["density_in_conduction"] == "lattice",
+            voxel=num["surface_detection"] == "voxel",
+            max_dt=num["max_time_step_s"], max_dT=num["max_temperature_change_K"],
+            max_mass_fraction=num["max_mass_loss_fraction"], rho0=rho0, m0=rho0 * lat.spacing**3,
+            measure=lat.particle_measure, area=lat.column_area, divergence_threshold=0.8 * lat.dimension,
+        )
+        # with a d-dimensional measure the particle mass is per unit of the missing lateral extent
+        self.cfg = self.cfg._replace(m0=rho0 * lat.particle_measure)
+        n = lat.n_particles
+        self.h = np.zeros(n)
+        self.mfrac = np.ones(n)
+        self.state = lat.initial_state.copy()
+        self.top = np.zeros(nx * ny, dtype=np.int64)
+        self.t_eject = np.full(n, np.nan)
+        self.v_eject = np.zeros(n)
+        self.clock = np.zeros(3)
+        self.audit = np.zeros(N_AUDIT)
+        self.work = [np.zeros(n) for _ in range(7)]  # T, k, V, cp, power, conductance, sink
+        self.offsets, self.G, self.r = lat.stencil
+
+    @property
+    def T(self):
+        return self.work[0]
+
+    @property
+    def time(self):
+        return self.clock[0]
+
+    @property
+    def n_steps(self):
+        return int(self.clock[1])
+
+    def advance_to(self, t_stop, progress=None, end_time=None):
+        """Step until t_stop [s], calling progress(t, end, steps, depth) every STEPS_PER_CALL steps."""
+        while self.clock[0] < t_stop * (1.0 - 1e-14):
+            code = advance(t_stop, self.clock, self.h, self.mfrac, self.state, self.top, self.t_eject,
+                           self.v_eject, self.lattice.irradiated_columns, self.offsets, self.G, self.r,
+                           self.material.params, self.cfg, *self.work, self.audit, STEPS_PER_CALL)
+            if code != OK:
+                i = int(self.clock[2])
+                raise SimulationError(
+                    f"non-finite rate at particle {i} (position {self.lattice.positions[i]} m, h = {self.h[i]} J/kg, "
+                    f"T = {self.T[i]} K, mass fraction {self.mfrac[i]}) at t = {self.clock[0]:.4e} s"
+                )
+            if progress is not None:
+                progress(self.clock[0], end_time or t_stop, self.n_steps, float(self.column_depths()[0].mean()))
+
+    # ----------------------------------------------------------------- diagnostics
+    def column_depths(self, columns=None):
+        """(total, phase-explosion, evaporation) depth [m] of the given columns (default: the beam axis).
+
+        Depth from the initial surface to the current surface: dx per removed
+        particle plus dx (1 - f) for the surface particle of mass fraction f.
+        """
+        lat = self.lattice
+        cols = lat.axis_columns if columns is None else columns
+        nz = lat.shape[2]
+        state = self.state.reshape(-1, nz)[cols]
+        mfrac = self.mfrac.reshape(-1, nz)[cols]
+        n_ejected = (state == EJECTED).sum(axis=1)
+        n_removed = n_ejected + (state == EVAPORATED).sum(axis=1)
+        top = self.top[cols]
+        partial = np.where(top < nz, 1.0 - mfrac[np.arange(len(cols)), np.minimum(top, nz - 1)], 0.0)
+        total = lat.spacing * (n_removed + partial)
+        pe = lat.spacing * n_ejected
+        return total, pe, total - pe
+
+    def axis_surface(self):
+        """(temperature [K], reflectivity) of the surface particles on the beam axis (means)."""
+        nz = self.lattice.shape[2]
+        idx = self.lattice.axis_columns * nz + np.minimum(self.top[self.lattice.axis_columns], nz - 1)
+        T = self.T[idx]
+        R = [reflectivity(float(x), self.wavelength, self.solid_reflectivity, self.cfg.fresnel, self.material.params)
+             for x in T]
+        return float(T.mean()), float(np.mean(R))
+
+    def probe_temperatures(self, depths_m):
+        """Temperature [K] of the axis particles whose layer starts at each initial depth."""
+        nz = self.lattice.shape[2]
+        layers = np.clip(np.rint(np.asarray(depths_m) / self.lattice.spacing).astype(int), 0, nz - 1)
+        cols = self.lattice.axis_columns
+        return np.array([self.T[cols * nz + layer].mean() for layer in layers])
+
+    def enthalpy_inventory(self):
+        """sum m_i h_i over particles still in the target [J per unit lateral measure]."""
+        keep = self.state == ACTIVE
+        return float(np.sum(self.mfrac[keep] * self.cfg.m0 * self.h[keep]))
+
+    def snapshot(self):
+        """Particle positions (ejected ones in flight), temperature, state and mass fraction now."""
+        pos = self.lattice.positions.copy()
+        flying = self.state == EJECTED
+        pos[flying, 2] += self.v_eject[flying] * (self.time - self.t_eject[flying])
+        return {"x": pos[:, 0], "y": pos[:, 1], "z": pos[:, 2], "temperature": self.T.copy(),
+                "state": self.state.copy(), "mass_fraction": self.mfrac.copy()}
+
+
+def _record_times(end, interval, snapshots):
+    hist = np.arange(0.0, end, interval)
+    hist = np.append(hist, end)
+    snaps = np.asarray(sorted(snapshots), dtype=float)
+    return hist, snaps, np.unique(np.concatenate([hist, snaps]))
+
+
+def simulate(scene, progress=None):
+    """Run a scene and return its results as an :class:`xarray.Dataset` (see :mod:`.output`)."""
+    start = time.perf_counter()
+    run = Run(scene)
+    end = scene.end_time_s
+    probes = np.asarray(scene.get("output.probe_depths_um"), dtype=float) * 1e-6
+    hist_t, snap_t, stops = _record_times(end, scene.history_interval_s,
+                                          [t * 1e-9 for t in scene.get("output.snapshot_times_ns")])
+    history = {name: [] for name in ("depth", "surface_temperature", "reflectivity", "intensity", "probe")}
+    snapshots = []
+    from ..physics.laser import intensity
+
+    for t_stop in stops:
+        run.advance_to(t_stop, progress, end)
+        if np.any(np.isclose(t_stop, hist_t, rtol=0, atol=1e-18)):
+            Ts, R = run.axis_surface()
+            history["depth"].append(float(run.column_depths()[0].mean()))
+            history["surface_temperature"].append(Ts)
+            history["reflectivity"].append(R)
+            history["intensity"].append(intensity(t_stop, run.cfg.fluence, run.cfg.duration))
+            history["probe"].append(run.probe_temperatures(probes))
+        if np.any(np.isclose(t_stop, snap_t, rtol=0, atol=1e-18)):
+            snapshots.append(run.snapshot())
+    wall = time.perf_counter() - start
+    provenance = {"sphablate_version": __version__, "git_commit": _git_commit(), "wall_time_s": wall,
+                  "threads": numba.get_num_threads()}
+    return output.build_dataset(run, hist_t, history, probes, snap_t, snapshots, provenance)

@@ -1,0 +1,289 @@
+"""The numba time loop: explicit SPH conduction, surface energy, evaporation, phase explosion.
+
+One step from t to t + dt (Zhong et al. 2024, Secs 3.1-3.4):
+
+1. T_i = T(h_i) from the enthalpy; k_i, rho_i and the SPH volume
+   V_i = m_i / rho_i (or m_i / rho_0 with the lattice density).
+2. Conduction (Eq. 8), gathered per particle so every thread writes only its own
+   particle:  P_i = sum_j V_i V_j 4 k_i k_j / (k_i + k_j) G_ij (T_j - T_i), with
+   G = -W'(r)/r. Each pair term is exactly antisymmetric, so conduction conserves
+   the total enthalpy to round-off.
+3. Surface of each irradiated column (its topmost active particle, temperature T_s):
+   absorbed laser energy (1 - R(T_s)) A int_t^{t+dt} I dt (Eqs 11-12, the exact
+   pulse integral), Hertz-Knudsen mass loss dm = mdot(T_s) A dt (Eq. 15, from the
+   liquid only: below T_m the flux is < 1e-8 kg m-2 s-1) carrying its enthalpy and
+   taking L_v dm from the column, and the Eq. 9 loss. The net energy enters the
+   column's top spacing: with the voxel rule (paper Fig. 2) a particle of mass
+   fraction f absorbs the fraction f and the one below it 1 - f (linear absorption
+   over one spacing of material); with the divergence rule (Eq. 13) it is shared
+   equally by the column's particles whose div r < 0.8 d (2.4 in 3D).
+4. dt = min(max step, |dT| limit, diffusion limit m_i c_p,i / sum_j c_ij (the
+   bound under which the explicit update keeps the maximum principle), mass-loss
+   limit f_max m_0 / (mdot A), time left to the next output).
+5. Update h_i = (m_i h_i + dt P_i + Q_i - dm h_i) / (m_i - dm); a surface particle
+   at or above 0.91 T_c is ejected (flagged, flies off at the Eq. 14 velocity, no
+   more heat exchange), one whose mass is gone is flagged evaporated, and the
+   particle below becomes the surface. Boundary particles stay at 300 K; the
+   energy they receive is the boundary sink of the energy audit.
+"""
+
+import math
+from collections import namedtuple
+
+import numpy as np
+from numba import njit, prange
+
+from ..physics.laser import fluence_between, intensity
+from ..physics.losses import heat_loss_flux
+from ..physics.optics import reflectivity
+from ..physics.removal import ejection_velocity, evaporation_flux
+from ..physics.thermo import conductivity, density, heat_capacity, temperature
+
+ACTIVE, BOUNDARY, EJECTED, EVAPORATED = 0, 1, 2, 3
+
+#: Scalars and switches of one run, SI units.
+StepConfig = namedtuple(
+    "StepConfig",
+    [
+        "nx", "ny", "nz", "dimension", "boundary_layers", "wavelength", "solid_reflectivity", "fluence",
+        "duration", "fresnel", "evaporation", "phase_explosion", "heat_loss", "lattice_density", "voxel",
+        "max_dt", "max_dT", "max_mass_fraction", "rho0", "m0", "measure", "area", "divergence_threshold",
+    ],
+)
+
+# indices of the energy audit accumulators [J per unit of the lateral measure]
+ABSORBED, LOSS, EVAP_LATENT, EVAP_SENSIBLE, EJECTED_H, SINK, INCIDENT = range(7)
+N_AUDIT = 7
+
+# error codes returned by advance()
+OK, NON_FINITE = 0, 1
+
+
+@njit(parallel=True, cache=True)
+def update_properties(h, state, mfrac, p, cfg, T, k, V, cp):
+    """Fill T, k, V (SPH volume) and c_p of every particle from its enthalpy."""
+    for i in prange(h.size):
+        T[i] = temperature(h[i], p)
+        cp[i] = heat_capacity(T[i], p)
+        if state[i] >= EJECTED:
+            k[i] = 0.0
+            V[i] = 0.0
+            continue
+        k[i] = conductivity(T[i], p)
+        rho = cfg.rho0 if cfg.lattice_density else density(T[i], p)
+        V[i] = mfrac[i] * cfg.measure * cfg.rho0 / rho
+
+
+@njit(parallel=True, cache=True)
+def conduction(offsets, G, state, T, k, V, cfg, power, conductance, sink):
+    """Gather the SPH conduction power P_i [W], sum_j c_ij and the power into boundary neighbours."""
+    nx, ny, nz = cfg.nx, cfg.ny, cfg.nz
+    for i in prange(T.size):
+        power[i] = 0.0
+        conductance[i] = 0.0
+        sink[i] = 0.0
+        if state[i] != ACTIVE:
+            continue
+        iz = i % nz
+        col = i // nz
+        iy = col % ny
+        ix = col // ny
+        acc = 0.0
+        csum = 0.0
+        out = 0.0
+        for o in range(G.size):
+            jx = ix + offsets[o, 0]
+            jy = iy + offsets[o, 1]
+            jz = iz + offsets[o, 2]
+            if jx < 0 or jx >= nx or jy < 0 or jy >= ny or jz < 0 or jz >= nz:
+                continue
+            j = (jx * ny + jy) * nz + jz
+            if state[j] >= EJECTED:
+                continue
+            c = (V[i] * V[j]) * (4.0 * (k[i] * k[j]) / (k[i] + k[j])) * G[o]
+            f = c * (T[j] - T[i])
+            acc += f
+            csum += c
+            if state[j] == BOUNDARY:
+                out -= f
+        power[i] = acc
+        conductance[i] = csum
+        sink[i] = out
+
+
+@njit(cache=True)
+def position_divergence(i, offsets, G, r, state, V, cfg):
+    """div r_i = sum_j V_j r_ij^2 G_ij over present neighbours (Eq. 13); d on a full lattice."""
+    nx, ny, nz = cfg.nx, cfg.ny, cfg.nz
+    iz = i % nz
+    col = i // nz
+    iy = col % ny
+    ix = col // ny
+    div = 0.0
+    for o in range(G.size):
+        jx = ix + offsets[o, 0]
+        jy = iy + offsets[o, 1]
+        jz = iz + offsets[o, 2]
+        if jx < 0 or jx >= nx or jy < 0 or jy >= ny or jz < 0 or jz >= nz:
+            continue
+        j = (jx * ny + jy) * nz + jz
+        if state[j] < EJECTED:
+            div += V[j] * r[o] * r[o] * G[o]
+    return div
+
+
+@njit(cache=True)
+def surface_shares(c, top, offsets, G, r, state, mfrac, V, cfg, idx, share):
+    """Particles of column c that take its surface energy, and their shares (summing to 1).
+
+    Writes up to 3 particle indices into idx and shares into share; returns their count.
+    """
+    nz = cfg.nz
+    base = c * nz
+    last = nz - cfg.boundary_layers  # first bottom-boundary layer
+    if cfg.voxel:
+        i = base + top
+        f = min(mfrac[i], 1.0)
+        idx[0] = i
+        share[0] = f
+        if f < 1.0 and top + 1 < last:
+            idx[1] = i + 1
+            share[1] = 1.0 - f
+            return 2
+        share[0] = 1.0
+        return 1
+    n = 0
+    for iz in range(top, min(top + 3, last)):
+        i = base + iz
+        if position_divergence(i, offsets, G, r, state, V, cfg) < cfg.divergence_threshold:
+            idx[n] = i
+            n += 1
+    if n == 0:
+        idx[0] = base + top
+        n = 1
+    for a in range(n):
+        share[a] = 1.0 / n
+    return n
+
+
+@njit(cache=True)
+def advance(t_stop, clock, h, mfrac, state, top, t_eject, v_eject, columns,
+            offsets, G, r, p, cfg, T, k, V, cp, power, conductance, sink, audit, max_steps):
+    """Advance the state from clock[0] to t_stop [s] (at most max_steps steps).
+
+    clock = [t, steps]; arrays are updated in place. Returns OK, or NON_FINITE
+    (with clock[2] = the offending particle) if a rate or enthalpy is NaN/Inf.
+    """
+    nz = cfg.nz
+    last = nz - cfg.boundary_layers
+    n_cols = columns.size
+    col_R = np.zeros(n_cols)
+    col_mdot = np.zeros(n_cols)
+    col_loss = np.zeros(n_cols)
+    col_n = np.zeros(n_cols, dtype=np.int64)
+    col_idx = np.zeros((n_cols, 3), dtype=np.int64)
+    col_share = np.zeros((n_cols, 3))
+    extra = np.zeros(h.size)
+    T_pe = p.phase_explosion_fraction * p.critical_temperature
+    steps = 0
+    while clock[0] < t_stop * (1.0 - 1e-14) and steps < max_steps:
+        t = clock[0]
+        update_properties(h, state, mfrac, p, cfg, T, k, V, cp)
+        conduction(offsets, G, state, T, k, V, cfg, power, conductance, sink)
+        # surface rates at time t (for the step size)
+        I_t = intensity(t, cfg.fluence, cfg.duration)
+        for a in range(n_cols):
+            c = columns[a]
+            col_n[a] = 0
+            if top[c] >= last:
+                continue
+            i = c * nz + top[c]
+            Ts = T[i]
+            col_R[a] = reflectivity(Ts, cfg.wavelength, cfg.solid_reflectivity, cfg.fresnel, p)
+            col_mdot[a] = evaporation_flux(Ts, p) if (cfg.evaporation and Ts >= p.melting_point) else 0.0
+            col_loss[a] = heat_loss_flux(Ts, p) * cfg.area if cfg.heat_loss else 0.0
+            col_n[a] = surface_shares(c, top[c], offsets, G, r, state, mfrac, V, cfg, col_idx[a], col_share[a])
+            q = (1.0 - col_R[a]) * I_t * cfg.area - p.latent_heat_vaporisation * col_mdot[a] * cfg.area - col_loss[a]
+            for b in range(col_n[a]):
+                extra[col_idx[a, b]] += col_share[a, b] * q
+        # step size
+        dt = min(cfg.max_dt, t_stop - t)
+        for i in range(h.size):
+            if state[i] != ACTIVE:
+                continue
+            rate = power[i] + extra[i]
+            if not math.isfinite(rate):
+                clock[2] = i
+                return NON_FINITE
+            heat_cap = mfrac[i] * cfg.m0 * cp[i]
+            if rate != 0.0:
+                dt = min(dt, cfg.max_dT * heat_cap / abs(rate))
+            if conductance[i] > 0.0:
+                dt = min(dt, heat_cap / conductance[i])
+        for a in range(n_cols):
+            if col_mdot[a] > 0.0:
+                dt = min(dt, cfg.max_mass_fraction * cfg.m0 / (col_mdot[a] * cfg.area))
+        # energy deposited in [t, t + dt], exact pulse integral
+        for i in range(h.size):
+            extra[i] = 0.0
+        incident = fluence_between(t, t + dt, cfg.fluence, cfg.duration) * cfg.area
+        dm_top = np.zeros(n_cols)
+        for a in range(n_cols):
+            if col_n[a] == 0:
+                continue
+            c = columns[a]
+            i = c * nz + top[c]
+            absorbed = (1.0 - col_R[a]) * incident
+            dm = min(col_mdot[a] * cfg.area * dt, mfrac[i] * cfg.m0)
+            latent = p.latent_heat_vaporisation * dm
+            loss = col_loss[a] * dt
+            audit[INCIDENT] += incident
+            audit[ABSORBED] += absorbed
+            audit[LOSS] += loss
+            audit[EVAP_LATENT] += latent
+            dm_top[a] = dm
+            q = absorbed - latent - loss
+            for b in range(col_n[a]):
+                extra[col_idx[a, b]] += col_share[a, b] * q
+        for i in range(h.size):
+            if state[i] == ACTIVE:
+                audit[SINK] += dt * sink[i]
+                m = mfrac[i] * cfg.m0
+                h[i] = h[i] + (dt * power[i] + extra[i]) / m
+            extra[i] = 0.0
+        # evaporation: mass leaves the top particle with its enthalpy
+        for a in range(n_cols):
+            if col_n[a] == 0:
+                continue
+            c = columns[a]
+            i = c * nz + top[c]
+            dm = dm_top[a]
+            if dm > 0.0:
+                m = mfrac[i] * cfg.m0
+                audit[EVAP_SENSIBLE] += dm * h[i]
+                mfrac[i] = (m - dm) / cfg.m0
+                if mfrac[i] <= 1e-12:
+                    audit[EVAP_SENSIBLE] += mfrac[i] * cfg.m0 * h[i]
+                    mfrac[i] = 0.0
+                    state[i] = EVAPORATED
+                    t_eject[i] = t + dt
+                    top[c] += 1
+        # phase explosion: surface particles at or above 0.91 T_c leave
+        if cfg.phase_explosion:
+            for a in range(n_cols):
+                c = columns[a]
+                while top[c] < last:
+                    i = c * nz + top[c]
+                    Ti = temperature(h[i], p)
+                    if Ti < T_pe:
+                        break
+                    audit[EJECTED_H] += mfrac[i] * cfg.m0 * h[i]
+                    state[i] = EJECTED
+                    t_eject[i] = t + dt
+                    v_eject[i] = ejection_velocity(Ti, p)
+                    top[c] += 1
+        clock[0] = t + dt
+        clock[1] += 1
+        steps += 1
+    update_properties(h, state, mfrac, p, cfg, T, k, V, cp)
+    return OK

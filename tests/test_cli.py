@@ -1,0 +1,224 @@
+"""Command line and atomic NetCDF output (no real simulation)."""
+
+import io
+import sys
+import types
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from sphablate import cli
+from sphablate.io import write_netcdf_atomic
+from sphablate.scene import Scene
+
+
+@pytest.fixture
+def scene_file(tmp_path):
+    def write(text="laser:\n  fluence_J_cm2: 7.5\n"):
+        path = tmp_path / "scene.yaml"
+        path.write_text(text)
+        return str(path)
+    return write
+
+
+@pytest.fixture
+def fake_solver(monkeypatch):
+    """Install a stand-in ``sphablate.solver.simulate``; returns the list of scenes it ran."""
+    ran = []
+
+    def simulate(scene, progress=None):
+        ran.append(scene)
+        if progress is not None:
+            for i in range(1, 11):
+                progress(i * 1e-9, 10e-9, 10 * i, 0.01e-6 * i)
+        return xr.Dataset({"ablation_depth": ((), 0.1e-6)},
+                          attrs={"n_steps": 100, "wall_time_s": 1.5, "evaporation": True,
+                                 "end_time_ns": None})
+
+    module = types.ModuleType("sphablate.solver")
+    module.simulate = simulate
+    monkeypatch.setitem(sys.modules, "sphablate.solver", module)
+    return ran
+
+
+# --- scene subcommand --------------------------------------------------------------------
+
+
+def test_scene_defaults_prints_loadable_defaults(capsys, tmp_path):
+    assert cli.main(["scene", "--defaults"]) == 0
+    path = tmp_path / "printed.yaml"
+    path.write_text(capsys.readouterr().out)
+    assert Scene.from_yaml(path) == Scene.defaults()
+
+
+def test_scene_check_with_set(capsys, scene_file, tmp_path):
+    assert cli.main(["scene", "--check", scene_file(), "--set", "laser.fluence_J_cm2=12.9",
+                     "--set", "physics.evaporation=false",
+                     "--set", "domain.dimension=1", "--set", "domain.size_um=[10.4]"]) == 0
+    path = tmp_path / "resolved.yaml"
+    path.write_text(capsys.readouterr().out)
+    scene = Scene.from_yaml(path)
+    assert scene.get("laser.fluence_J_cm2") == 12.9
+    assert scene.get("physics.evaporation") is False
+    assert scene.lattice_shape == (1, 1, 52)
+
+
+def test_scene_check_bad_file(capsys, scene_file):
+    assert cli.main(["scene", "--check", scene_file("domain:\n  dimension: 5\n")]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("sphablate: error: domain.dimension = 5")
+    assert "Traceback" not in err
+
+
+def test_scene_needs_defaults_or_check():
+    with pytest.raises(SystemExit) as info:
+        cli.main(["scene"])
+    assert info.value.code == 2
+
+
+def test_set_without_equals_is_refused(scene_file):
+    with pytest.raises(SystemExit) as info:
+        cli.main(["scene", "--check", scene_file(), "--set", "laser.fluence_J_cm2"])
+    assert info.value.code == 2
+
+
+# --- run subcommand ----------------------------------------------------------------------
+
+
+def test_run_negative_fluence_returns_2_and_writes_nothing(capsys, scene_file, tmp_path, fake_solver):
+    out = tmp_path / "out.nc"
+    code = cli.main(["run", scene_file("laser:\n  fluence_J_cm2: -1\n"), "-o", str(out)])
+    assert code == 2
+    err = capsys.readouterr().err
+    assert "sphablate: error: laser.fluence_J_cm2 = -1" in err
+    assert "Traceback" not in err
+    assert not out.exists() and not list(tmp_path.glob("*.part"))
+    assert fake_solver == []
+
+
+def test_run_unknown_set_key_returns_2(capsys, scene_file, tmp_path, fake_solver):
+    out = tmp_path / "out.nc"
+    assert cli.main(["run", scene_file(), "-o", str(out), "--set", "laser.fluense_J_cm2=3"]) == 2
+    assert "did you mean laser.fluence_J_cm2" in capsys.readouterr().err
+    assert not out.exists()
+
+
+def test_run_missing_scene_returns_2(capsys, tmp_path, fake_solver):
+    assert cli.main(["run", str(tmp_path / "absent.yaml"), "-o", str(tmp_path / "o.nc")]) == 2
+    assert "absent.yaml" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("threads", ["0", "100000"])
+def test_run_bad_threads_returns_2(capsys, scene_file, tmp_path, fake_solver, threads):
+    out = tmp_path / "out.nc"
+    assert cli.main(["run", scene_file(), "-o", str(out), "--threads", threads]) == 2
+    assert f"--threads {threads}" in capsys.readouterr().err
+    assert not out.exists() and fake_solver == []
+
+
+def test_run_writes_output_and_summary(capsys, scene_file, tmp_path, fake_solver):
+    out = tmp_path / "sub" / "out.nc"
+    assert cli.main(["run", scene_file(), "-o", str(out), "--set", "laser.fluence_J_cm2=12.9",
+                     "--threads", "1"]) == 0
+    assert fake_solver[0].get("laser.fluence_J_cm2") == 12.9
+    with xr.open_dataset(out) as ds:
+        assert ds.attrs["n_steps"] == 100
+    err = capsys.readouterr().err
+    assert "0.100 um" in err and "100 steps" in err and str(out) in err
+    assert err.count("\n") <= 12  # ~10% progress lines plus the summary
+
+
+def test_run_quiet_prints_nothing(capsys, scene_file, tmp_path, fake_solver):
+    assert cli.main(["run", scene_file(), "-o", str(tmp_path / "o.nc"), "--quiet"]) == 0
+    assert capsys.readouterr().err == ""
+
+
+def test_run_interrupted_returns_130_without_output(scene_file, tmp_path, monkeypatch):
+    def simulate(scene, progress=None):
+        raise KeyboardInterrupt
+    monkeypatch.setitem(sys.modules, "sphablate.solver", types.SimpleNamespace(simulate=simulate))
+    out = tmp_path / "out.nc"
+    assert cli.main(["run", scene_file(), "-o", str(out), "--quiet"]) == 130
+    assert not out.exists()
+
+
+def test_run_solver_bug_propagates(scene_file, tmp_path, monkeypatch):
+    def simulate(scene, progress=None):
+        raise RuntimeError("solver bug")
+    monkeypatch.setitem(sys.modules, "sphablate.solver", types.SimpleNamespace(simulate=simulate))
+    with pytest.raises(RuntimeError, match="solver bug"):
+        cli.main(["run", scene_file(), "-o", str(tmp_path / "out.nc"), "--quiet"])
+
+
+# --- progress display ----------------------------------------------------------------------
+
+
+class FakeTTY(io.StringIO):
+    def isatty(self):
+        return True
+
+
+def test_progress_tty_redraws_one_line():
+    stream = FakeTTY()
+    progress = cli.Progress(stream, redraw_s=0.0)
+    progress(4.2e-9, 10e-9, 1234, 0.213e-6)
+    progress.close()
+    text = stream.getvalue()
+    assert text == "\r[########............] 4.20/10.00 ns  steps 1234  depth 0.213 um\n"
+
+
+def test_progress_plain_prints_about_every_tenth():
+    stream = io.StringIO()
+    progress = cli.Progress(stream)
+    for i in range(1, 1001):
+        progress(i * 1e-11, 10e-9, i, 0.0)
+    progress.close()
+    lines = stream.getvalue().splitlines()
+    assert len(lines) == 10
+    assert "10.00/10.00 ns" in lines[-1]
+
+
+# --- write_netcdf_atomic -------------------------------------------------------------------
+
+
+def small_dataset():
+    return xr.Dataset({"T": ("x", np.arange(3.0), {"valid": True})},
+                      attrs={"flag": False, "nothing": None, "name": "run"})
+
+
+def test_write_netcdf_atomic_converts_attrs_on_a_copy(tmp_path):
+    ds = small_dataset()
+    path = tmp_path / "new" / "dir" / "out.nc"
+    write_netcdf_atomic(ds, path)
+    with xr.open_dataset(path) as back:
+        assert back.attrs["flag"] == 0 and back.attrs["nothing"] == "null"
+        assert back.attrs["name"] == "run" and back["T"].attrs["valid"] == 1
+        np.testing.assert_array_equal(back["T"].values, ds["T"].values)
+    assert ds.attrs["flag"] is False and ds.attrs["nothing"] is None
+    assert ds["T"].attrs["valid"] is True
+    assert [p.name for p in path.parent.iterdir()] == ["out.nc"]
+
+
+@pytest.mark.parametrize("error", [OSError("disk full"), KeyboardInterrupt()])
+def test_write_netcdf_atomic_leaves_no_file_on_error(tmp_path, monkeypatch, error):
+    def failing_to_netcdf(self, path, *args, **kwargs):
+        with open(path, "wb") as f:
+            f.write(b"partial")
+        raise error
+    monkeypatch.setattr(xr.Dataset, "to_netcdf", failing_to_netcdf)
+    with pytest.raises(type(error)):
+        write_netcdf_atomic(small_dataset(), tmp_path / "out.nc")
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_write_netcdf_atomic_keeps_old_file_on_error(tmp_path, monkeypatch):
+    path = tmp_path / "out.nc"
+    path.write_bytes(b"old")
+
+    def failing_to_netcdf(self, *args, **kwargs):
+        raise OSError("disk full")
+    monkeypatch.setattr(xr.Dataset, "to_netcdf", failing_to_netcdf)
+    with pytest.raises(OSError):
+        write_netcdf_atomic(small_dataset(), path)
+    assert path.read_bytes() == b"old" and list(tmp_path.iterdir()) == [path]
