@@ -15,10 +15,11 @@ import yaml
 
 from .material import KernelParams, Material
 from .schema import FORMAT, MaterialError
+from .tables import optics_table, property_table
 
 DATA_DIR = Path(__file__).parent / "data"
 
-__all__ = ["KernelParams", "Material", "MaterialError", "available", "load"]
+__all__ = ["KernelParams", "Material", "MaterialError", "available", "load", "optics_table", "property_table"]
 
 
 def available():
@@ -26,9 +27,14 @@ def available():
     return sorted(p.stem for p in DATA_DIR.glob("*.yaml"))
 
 
-def _read(name_or_path):
-    """The parsed YAML of a built-in name or a file path, with ``extends`` resolved."""
+def _read(name_or_path, relative_to=None):
+    """The parsed YAML of a built-in name or a file path, with ``extends`` resolved.
+
+    A relative path in ``extends:`` is taken relative to the extending file's folder.
+    """
     path = Path(name_or_path)
+    if relative_to is not None and path.suffix in (".yaml", ".yml") and not path.is_absolute():
+        path = relative_to / path
     if path.suffix not in (".yaml", ".yml"):
         if name_or_path not in available():
             raise MaterialError(
@@ -51,7 +57,7 @@ def _read(name_or_path):
         return doc
     if parent == doc.get("name"):
         raise MaterialError(f"material file {path}: extends itself")
-    base = _read(parent)
+    base = _read(parent, relative_to=path.parent)
     merged = {**base, **{k: v for k, v in doc.items() if k not in ("parameters", "tables", "solid_optics")}}
     for section in ("parameters", "tables", "solid_optics"):
         merged[section] = {**base.get(section, {}), **doc.get(section, {})}

@@ -17,7 +17,7 @@ KernelParams = namedtuple(
         "phase_explosion_fraction", "dielectric_fraction", "dielectric_conductivity", "dielectric_switch",
         "vapour_A0", "vapour_B0", "vaporisation_coefficient",
         "convection_coefficient", "emissivity", "ambient_temperature", "lorenz_number",
-        "constant_liquid_conductivity", "above_onset_model",
+        "constant_properties", "density_300", "heat_capacity_300", "conductivity_300", "above_onset_model",
         "solid_density_T", "solid_density", "liquid_density_T", "liquid_density",
         "solid_cp_T", "solid_cp", "liquid_cp_T", "liquid_cp",
         "solid_conductivity_T", "solid_conductivity",
@@ -171,16 +171,11 @@ class Material:
 
     def _kernel_params(self):
         par, tab = self.parameters, {k: tuple(np.array(x) for x in v) for k, v in self._tables.items()}
+        at_300 = {key: float(np.interp(300.0, *tab[f"solid_{key}"])) for key in
+                  ("density_kg_m3", "heat_capacity_J_kgK", "conductivity_W_mK")}
         if self.constant_properties:
-            for key in ("density_kg_m3", "heat_capacity_J_kgK", "conductivity_W_mK"):
-                T_s, v_s = tab[f"solid_{key}"]
-                v300 = np.interp(300.0, T_s, v_s)
-                tab[f"solid_{key}"] = (np.array([300.0]), np.array([v300]))
-                if f"liquid_{key}" in tab:
-                    tab[f"liquid_{key}"] = (np.array([300.0]), np.array([v300]))
-            k_liquid = tab["solid_conductivity_W_mK"][1][0]
-        else:
-            k_liquid = 0.0
+            cp = (np.array([300.0]), np.array([at_300["heat_capacity_J_kgK"]]))
+            tab["solid_heat_capacity_J_kgK"] = tab["liquid_heat_capacity_J_kgK"] = cp
         seg = thermo.enthalpy_segments(*tab["solid_heat_capacity_J_kgK"], *tab["liquid_heat_capacity_J_kgK"],
                                        par["melting_point_K"], par["latent_heat_fusion_J_kg"], par["melting_range_K"])
         which = par["vapour_pressure_constants"]
@@ -196,7 +191,9 @@ class Material:
             vaporisation_coefficient=par["vaporisation_coefficient"],
             convection_coefficient=par["convection_coefficient_W_m2K"], emissivity=par["emissivity"],
             ambient_temperature=par["ambient_temperature_K"], lorenz_number=par["lorenz_number_W_Ohm_K2"],
-            constant_liquid_conductivity=k_liquid, above_onset_model=ABOVE_ONSET_MODELS[par["optics_above_onset"]],
+            constant_properties=self.constant_properties, density_300=at_300["density_kg_m3"],
+            heat_capacity_300=at_300["heat_capacity_J_kgK"], conductivity_300=at_300["conductivity_W_mK"],
+            above_onset_model=ABOVE_ONSET_MODELS[par["optics_above_onset"]],
             solid_density_T=tab["solid_density_kg_m3"][0], solid_density=tab["solid_density_kg_m3"][1],
             liquid_density_T=tab["liquid_density_kg_m3"][0], liquid_density=tab["liquid_density_kg_m3"][1],
             solid_cp_T=tab["solid_heat_capacity_J_kgK"][0], solid_cp=tab["solid_heat_capacity_J_kgK"][1],

@@ -42,7 +42,7 @@ from .constants import (
     SPEED_OF_LIGHT,
     VACUUM_PERMITTIVITY,
 )
-from .thermo import density, electrical_resistivity
+from .thermo import electrical_resistivity, table_density
 
 ABOVE_ONSET_MODELS = {"drude_continued": 0, "dielectric_transition": 1, "frozen": 2}
 MIN_WAVELENGTH_M = 200e-9
@@ -84,7 +84,7 @@ def liquid_refractive_index(T, wavelength, p):
             T = onset
         elif p.above_onset_model == 1:
             fraction = max(0.0, (p.critical_temperature - T) / (p.critical_temperature - onset))
-    n_e = fraction * p.valence * density(T, p) / p.atomic_mass
+    n_e = fraction * p.valence * table_density(T, p) / p.atomic_mass
     if n_e <= 0.0:
         return 1.0 + 0.0j
     return drude_refractive_index(n_e, electrical_resistivity(T, p) / fraction, wavelength)

@@ -3,14 +3,17 @@
 Properties are piecewise-linear tables in temperature (one per phase) read from
 the material file. The specific enthalpy integrates the heat capacity from
 300 K and releases the latent heat of fusion L_f uniformly over a melting range
-of width ``mushy_range_K`` centred on T_m, so h(T) is continuous and strictly
-increasing and its inverse T(h) exists everywhere:
+of width w = ``melting_range_K`` centred on T_m, so h(T) is continuous and
+strictly increasing and its inverse T(h) exists everywhere:
 
-    h(T) = int_300^T c_p(T') dT' + L_f * clip((T - T_m + w/2) / w, 0, 1)
+    h(T) = int_300^T c(T') dT',   c = c_p outside [T_m - w/2, T_m + w/2],
+    c = L_f / w + (c_p,solid(T_m - w/2) ... c_p,liquid(T_m + w/2), linear) inside
 
-The heat-capacity curve is stored as segments with a linear c_p each, so h is
-piecewise quadratic and T(h) is solved exactly per segment (stable root of the
-quadratic). Liquid conductivity follows Wiedemann-Franz, k = L_0 T / rho_e(T);
+so the jump across the melting range is L_f plus the sensible heat of the range.
+The curve is stored as segments with a linear c each, so h is piecewise
+quadratic and T(h) is solved exactly per segment (stable root of the quadratic).
+With ``constant_properties`` density, c_p and k are their 300 K values (the
+optics keep the real density, which sets the free-electron density). Liquid conductivity follows Wiedemann-Franz, k = L_0 T / rho_e(T);
 above ``dielectric_fraction * T_c`` the paper's switch sets k = 2000 W/(m K)
 (Zhong et al. 2024, Sec. 3.3).
 """
@@ -22,16 +25,26 @@ from numba import njit
 
 
 @njit(cache=True)
-def density(T, p):
-    """Mass density rho(T) [kg/m3] of the solid below T_m, of the liquid above."""
+def table_density(T, p):
+    """Tabulated mass density [kg/m3] of the solid below T_m, of the liquid above."""
     if T < p.melting_point:
         return np.interp(T, p.solid_density_T, p.solid_density)
     return np.interp(T, p.liquid_density_T, p.liquid_density)
 
 
 @njit(cache=True)
+def density(T, p):
+    """Mass density rho(T) [kg/m3] used by the heat equation (300 K value if properties are constant)."""
+    if p.constant_properties:
+        return p.density_300
+    return table_density(T, p)
+
+
+@njit(cache=True)
 def heat_capacity(T, p):
     """Sensible specific heat capacity c_p(T) [J/(kg K)] (no latent heat)."""
+    if p.constant_properties:
+        return p.heat_capacity_300
     if T < p.melting_point:
         return np.interp(T, p.solid_cp_T, p.solid_cp)
     return np.interp(T, p.liquid_cp_T, p.liquid_cp)
@@ -56,10 +69,10 @@ def conductivity(T, p):
     """
     if p.dielectric_switch and T >= p.dielectric_fraction * p.critical_temperature:
         return p.dielectric_conductivity
+    if p.constant_properties:
+        return p.conductivity_300
     if T < p.melting_point:
         return np.interp(T, p.solid_conductivity_T, p.solid_conductivity)
-    if p.constant_liquid_conductivity > 0.0:
-        return p.constant_liquid_conductivity
     return p.lorenz_number * T / electrical_resistivity(T, p)
 
 

@@ -1,0 +1,25 @@
+"""Shared helpers for the solver tests: small scenes that run in well under a second."""
+
+import pytest
+
+from sphablate.scene import Scene
+
+#: physics switched off except conduction: the setting of the analytic and conservation checks
+PURE_CONDUCTION = {
+    "evaporation": False,
+    "phase_explosion": False,
+    "temperature_dependent_properties": False,
+    "fresnel_reflectivity": False,
+    "dielectric_transition": False,
+    "heat_loss": False,
+}
+
+
+@pytest.fixture
+def make_scene():
+    """Build a validated Scene from partial nested dicts."""
+
+    def build(**sections):
+        return Scene.from_dict(sections)
+
+    return build
