@@ -4,8 +4,7 @@ import pytest
 
 from sphablate.scene import Scene
 
-#: physics switched off except conduction: the setting of the analytic and conservation checks
-PURE_CONDUCTION = {
+_PURE_CONDUCTION = {
     "evaporation": False,
     "phase_explosion": False,
     "temperature_dependent_properties": False,
@@ -23,3 +22,9 @@ def make_scene():
         return Scene.from_dict(sections)
 
     return build
+
+
+@pytest.fixture
+def pure_conduction():
+    """Physics switches with everything but conduction off (analytic and conservation checks)."""
+    return dict(_PURE_CONDUCTION)

@@ -153,7 +153,7 @@ class Run:
 
 def _record_times(end, interval, snapshots):
     hist = np.arange(0.0, end, interval)
-    hist = np.append(hist, end)
+    hist = np.append(hist[hist < end * (1.0 - 1e-9)], end)
     snaps = np.asarray(sorted(snapshots), dtype=float)
     return hist, snaps, np.unique(np.concatenate([hist, snaps]))
 
