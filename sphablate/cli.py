@@ -157,6 +157,104 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
 
 # --------------------------------------------------------------------------
+# data: dataset cards and measured points
+# --------------------------------------------------------------------------
+
+
+def _dataset_error(exc) -> "InputError":
+    """A DatasetError as an InputError (exit code 2), one problem per line."""
+    return InputError("\n".join(exc.errors))
+
+
+def _cmd_data_check(args: argparse.Namespace) -> int:
+    from sphablate import datasets
+
+    try:
+        summaries = datasets.check_all(args.data_dir)
+    except datasets.DatasetError as exc:
+        raise _dataset_error(exc) from None
+    for line in datasets.summary_lines(summaries):
+        print(line)
+    print(f"{len(summaries)} dataset(s) OK in {args.data_dir}")
+    return EXIT_OK
+
+
+def _cmd_data_import_wpd(args: argparse.Namespace) -> int:
+    from sphablate import datasets
+
+    card_path = Path(args.data_dir) / f"{args.dataset}.yaml"
+    try:
+        if not card_path.is_file():
+            known = ", ".join(p.stem for p in datasets.card_paths(args.data_dir)) or "none"
+            raise datasets.DatasetError(f"--dataset {args.dataset}: no card {card_path} (cards: {known})")
+        card = datasets.load_card(card_path)
+        frame = datasets.import_wpd(args.export, card, fluence_unit=args.fluence_unit,
+                                    depth_unit=args.depth_unit, note=args.note, replace=args.replace,
+                                    fluence_tolerance=args.fluence_tolerance, write=not args.dry_run)
+    except datasets.DatasetError as exc:
+        raise _dataset_error(exc) from None
+    print(frame.to_string(index=False))
+    if args.dry_run:
+        print(f"{len(frame)} point(s) checked; nothing written (--dry-run)")
+    else:
+        print(f"wrote {len(frame)} point(s) to {card.points_path}; {card.path}: points: "
+              f"{datasets.load_card(card.path).points_status}")
+    return EXIT_OK
+
+
+def _add_data_commands(commands) -> None:
+    """The ``data`` subcommand group: ``data check`` and ``data import-wpd``."""
+    from sphablate.datasets import DEFAULT_DIR, DEPTH_UNITS, FLUENCE_UNITS
+
+    data = commands.add_parser(
+        "data", help="check dataset cards, import digitised points",
+        description="Experimental datasets: one card (YAML) plus one points CSV per dataset "
+                    "in the data directory (see sphablate/datasets.py).",
+        epilog="examples:\n"
+               "  sphablate data check\n"
+               "  sphablate data import-wpd fig10.csv --dataset colina2011_1064nm_35ns --dry-run\n"
+               "  sphablate data import-wpd fig10.csv --dataset colina2011_1064nm_35ns",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    sub = data.add_subparsers(dest="data_command", required=True, metavar="DATA_COMMAND")
+    check = sub.add_parser(
+        "check", help="validate every card and points file",
+        description="Validate every dataset card and its points file; print one line per "
+                    "dataset. Exit 2 listing every problem.")
+    check.add_argument("--data-dir", default=str(DEFAULT_DIR), metavar="DIR",
+                       help=f"dataset directory (default: {DEFAULT_DIR})")
+    check.set_defaults(func=_cmd_data_check)
+
+    wpd = sub.add_parser(
+        "import-wpd", help="turn a WebPlotDigitizer CSV export into a dataset's points file",
+        description="Read a WebPlotDigitizer CSV export (x = fluence, y = depth in the source "
+                    "figure's units), convert to J/cm2 and um, check every row (a malformed or "
+                    "out-of-range row is refused with its line number and nothing is written), "
+                    "write the dataset's points file and set the card's 'points:' to digitised.",
+        epilog="examples:\n"
+               "  sphablate data import-wpd fig10.csv --dataset colina2011_1064nm_35ns\n"
+               "  sphablate data import-wpd fig8.csv --dataset lutey2013_1064nm_0p5ns "
+               "--depth-unit nm --replace",
+        formatter_class=argparse.RawDescriptionHelpFormatter)
+    wpd.add_argument("export", metavar="EXPORT.csv", help="WebPlotDigitizer CSV export of one series")
+    wpd.add_argument("--dataset", required=True, metavar="ID", help="dataset id (its card is DIR/ID.yaml)")
+    wpd.add_argument("--data-dir", default=str(DEFAULT_DIR), metavar="DIR",
+                     help=f"dataset directory (default: {DEFAULT_DIR})")
+    wpd.add_argument("--fluence-unit", choices=list(FLUENCE_UNITS), default=None,
+                     help="x-axis unit of the export (default: the card's figure_units.fluence)")
+    wpd.add_argument("--depth-unit", choices=list(DEPTH_UNITS), default=None,
+                     help="y-axis unit of the export (default: the card's figure_units.depth)")
+    wpd.add_argument("--note", default=None, help="note stored with each point "
+                     "(default: the export's file name and the card's source figure)")
+    wpd.add_argument("--fluence-tolerance", type=float, default=0.15, metavar="FRACTION",
+                     help="allowed overshoot of the card's fluence range, as a fraction of "
+                          "its span (default: 0.15)")
+    wpd.add_argument("--replace", action="store_true", help="replace points already in the file")
+    wpd.add_argument("--dry-run", action="store_true", help="check and print; write nothing")
+    wpd.set_defaults(func=_cmd_data_import_wpd)
+
+
+# --------------------------------------------------------------------------
 # parser and entry point
 # --------------------------------------------------------------------------
 
@@ -214,6 +312,7 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--threads", type=int, metavar="N",
                      help="numba threads, 1 <= N <= NUMBA_NUM_THREADS (default: numba's)")
     run.set_defaults(func=_cmd_run)
+    _add_data_commands(commands)
     return parser
 
 

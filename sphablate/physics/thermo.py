@@ -24,15 +24,32 @@ import numpy as np
 from numba import njit
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
+def interp(x, xp, fp):
+    """Piecewise-linear interpolation of a short table, constant beyond its ends (as np.interp).
+
+    A scalar linear scan: numba's np.interp allocates for scalar arguments and is
+    ~10x slower on the few-node property tables.
+    """
+    n = xp.size
+    if x <= xp[0]:
+        return fp[0]
+    for i in range(1, n):
+        if x < xp[i]:
+            w = (x - xp[i - 1]) / (xp[i] - xp[i - 1])
+            return fp[i - 1] + w * (fp[i] - fp[i - 1])
+    return fp[n - 1]
+
+
+@njit(cache=True, inline="always")
 def table_density(T, p):
     """Tabulated mass density [kg/m3] of the solid below T_m, of the liquid above."""
     if T < p.melting_point:
-        return np.interp(T, p.solid_density_T, p.solid_density)
-    return np.interp(T, p.liquid_density_T, p.liquid_density)
+        return interp(T, p.solid_density_T, p.solid_density)
+    return interp(T, p.liquid_density_T, p.liquid_density)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def density(T, p):
     """Mass density rho(T) [kg/m3] used by the heat equation (300 K value if properties are constant)."""
     if p.constant_properties:
@@ -40,25 +57,25 @@ def density(T, p):
     return table_density(T, p)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def heat_capacity(T, p):
     """Sensible specific heat capacity c_p(T) [J/(kg K)] (no latent heat)."""
     if p.constant_properties:
         return p.heat_capacity_300
     if T < p.melting_point:
-        return np.interp(T, p.solid_cp_T, p.solid_cp)
-    return np.interp(T, p.liquid_cp_T, p.liquid_cp)
+        return interp(T, p.solid_cp_T, p.solid_cp)
+    return interp(T, p.liquid_cp_T, p.liquid_cp)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def electrical_resistivity(T, p):
     """Electrical resistivity rho_e(T) [Ohm m]; solid table, liquid table above T_m."""
     if T < p.melting_point:
-        return np.interp(T, p.solid_resistivity_T, p.solid_resistivity)
-    return np.interp(T, p.liquid_resistivity_T, p.liquid_resistivity)
+        return interp(T, p.solid_resistivity_T, p.solid_resistivity)
+    return interp(T, p.liquid_resistivity_T, p.liquid_resistivity)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def conductivity(T, p):
     """Thermal conductivity k(T) [W/(m K)].
 
@@ -72,20 +89,20 @@ def conductivity(T, p):
     if p.constant_properties:
         return p.conductivity_300
     if T < p.melting_point:
-        return np.interp(T, p.solid_conductivity_T, p.solid_conductivity)
+        return interp(T, p.solid_conductivity_T, p.solid_conductivity)
     return p.lorenz_number * T / electrical_resistivity(T, p)
 
 
 @njit(cache=True)
 def _segment(x, starts):
-    """Index of the segment containing x (clamped to the first and last)."""
-    i = np.searchsorted(starts, x, side="right") - 1
-    if i < 0:
-        return 0
+    """Index of the segment containing x (clamped to the first and last); a short linear scan."""
+    i = 0
+    while i + 1 < starts.size and x >= starts[i + 1]:
+        i += 1
     return i
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def enthalpy(T, p):
     """Specific enthalpy h(T) [J/kg] relative to 300 K, latent heat of fusion included."""
     i = _segment(T, p.seg_T)
@@ -103,7 +120,7 @@ def temperature(h, p):
     return p.seg_T[i] + 2.0 * dh / (c + math.sqrt(max(disc, 0.0)))
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def effective_heat_capacity(T, p):
     """dh/dT [J/(kg K)], the sensible c_p plus L_f / w inside the melting range."""
     i = _segment(T, p.seg_T)

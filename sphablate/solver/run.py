@@ -10,7 +10,7 @@ import numpy as np
 from .. import __version__, materials
 from ..physics.optics import reflectivity
 from . import output
-from .lattice import ACTIVE, EJECTED, EVAPORATED, Lattice
+from .lattice import ACTIVE, BOUNDARY, EJECTED, EVAPORATED, Lattice
 from .step import N_AUDIT, OK, StepConfig, advance
 
 STEPS_PER_CALL = 500  # steps between progress reports
@@ -69,10 +69,11 @@ class Run:
         self.top = np.zeros(nx * ny, dtype=np.int64)
         self.t_eject = np.full(n, np.nan)
         self.v_eject = np.zeros(n)
-        self.clock = np.zeros(3)
+        self.clock = np.zeros(4)  # t, steps, offending particle, heated depth
         self.audit = np.zeros(N_AUDIT)
         self.work = [np.zeros(n) for _ in range(7)]  # T, k, V, cp, power, conductance, sink
         self.offsets, self.G, self.r = lat.stencil
+        self.is_boundary = (self.state == BOUNDARY).astype(np.float64)
 
     @property
     def T(self):
@@ -90,7 +91,7 @@ class Run:
         """Step until t_stop [s], calling progress(t, end, steps, depth) every STEPS_PER_CALL steps."""
         while self.clock[0] < t_stop * (1.0 - 1e-14):
             code = advance(t_stop, self.clock, self.h, self.mfrac, self.state, self.top, self.t_eject,
-                           self.v_eject, self.lattice.irradiated_columns, self.offsets, self.G, self.r,
+                           self.v_eject, self.lattice.irradiated_columns, self.is_boundary, self.offsets, self.G, self.r,
                            self.material.params, self.cfg, *self.work, self.audit, STEPS_PER_CALL)
             if code != OK:
                 i = int(self.clock[2])

@@ -55,60 +55,72 @@ StepConfig = namedtuple(
 ABSORBED, LOSS, EVAP_LATENT, EVAP_SENSIBLE, EJECTED_H, SINK, INCIDENT = range(7)
 N_AUDIT = 7
 
+#: enthalpy [J/kg] below which a particle counts as untouched (~1e-9 K): layers
+#: deeper than the last one holding a warmer particle, plus the stencil reach, are not swept
+COLD_ENTHALPY = 1e-6
+
 # error codes returned by advance()
 OK, NON_FINITE = 0, 1
 
 
 @njit(parallel=True, cache=True)
-def update_properties(h, state, mfrac, p, cfg, T, k, V, cp):
-    """Fill T, k, V (SPH volume) and c_p of every particle from its enthalpy."""
-    for i in prange(h.size):
-        T[i] = temperature(h[i], p)
-        cp[i] = heat_capacity(T[i], p)
-        if state[i] >= EJECTED:
-            k[i] = 0.0
-            V[i] = 0.0
-            continue
-        k[i] = conductivity(T[i], p)
-        rho = cfg.rho0 if cfg.lattice_density else density(T[i], p)
-        V[i] = mfrac[i] * cfg.measure * cfg.rho0 / rho
+def update_properties(h, state, mfrac, p, cfg, depth, T, k, V, cp):
+    """Fill T, k, V (SPH volume) and c_p of the particles in the top ``depth`` layers."""
+    nz = cfg.nz
+    for col in prange(cfg.nx * cfg.ny):
+        for i in range(col * nz, col * nz + depth):
+            T[i] = temperature(h[i], p)
+            cp[i] = heat_capacity(T[i], p)
+            if state[i] >= EJECTED:
+                k[i] = 0.0
+                V[i] = 0.0
+                continue
+            k[i] = conductivity(T[i], p)
+            rho = cfg.rho0 if cfg.lattice_density else density(T[i], p)
+            V[i] = mfrac[i] * cfg.measure * cfg.rho0 / rho
 
 
 @njit(parallel=True, cache=True)
-def conduction(offsets, G, state, T, k, V, cfg, power, conductance, sink):
-    """Gather the SPH conduction power P_i [W], sum_j c_ij and the power into boundary neighbours."""
+def conduction(offsets, G, state, T, k, V, is_boundary, cfg, depth, power, conductance, sink):
+    """Gather the SPH conduction power P_i [W], sum_j c_ij and the power into boundary neighbours.
+
+    Only the top ``depth`` layers are swept: below them every particle is still
+    at exactly 300 K and its neighbours within ~1e-9 K of it.
+    Offsets are looped outside and a column's layers inside, branch-free (a
+    removed neighbour has k = V = 0 and so contributes 0), so the inner loop is
+    contiguous; each particle still sums its neighbours in the fixed stencil
+    order, whatever the number of threads.
+    """
     nx, ny, nz = cfg.nx, cfg.ny, cfg.nz
-    for i in prange(T.size):
-        power[i] = 0.0
-        conductance[i] = 0.0
-        sink[i] = 0.0
-        if state[i] != ACTIVE:
-            continue
-        iz = i % nz
-        col = i // nz
-        iy = col % ny
+    for col in prange(nx * ny):
         ix = col // ny
-        acc = 0.0
-        csum = 0.0
-        out = 0.0
+        iy = col % ny
+        base = col * nz
+        for iz in range(depth):
+            power[base + iz] = 0.0
+            conductance[base + iz] = 0.0
+            sink[base + iz] = 0.0
         for o in range(G.size):
             jx = ix + offsets[o, 0]
             jy = iy + offsets[o, 1]
-            jz = iz + offsets[o, 2]
-            if jx < 0 or jx >= nx or jy < 0 or jy >= ny or jz < 0 or jz >= nz:
+            if jx < 0 or jx >= nx or jy < 0 or jy >= ny:
                 continue
-            j = (jx * ny + jy) * nz + jz
-            if state[j] >= EJECTED:
-                continue
-            c = (V[i] * V[j]) * (4.0 * (k[i] * k[j]) / (k[i] + k[j])) * G[o]
-            f = c * (T[j] - T[i])
-            acc += f
-            csum += c
-            if state[j] == BOUNDARY:
-                out -= f
-        power[i] = acc
-        conductance[i] = csum
-        sink[i] = out
+            oz = offsets[o, 2]
+            jbase = (jx * ny + jy) * nz + oz
+            g = G[o]
+            for iz in range(max(0, -oz), min(depth, nz - oz)):
+                i = base + iz
+                j = jbase + iz
+                c = (V[i] * V[j]) * (4.0 * (k[i] * k[j]) / (k[i] + k[j] + 1e-300)) * g
+                f = c * (T[j] - T[i])
+                power[i] += f
+                conductance[i] += c
+                sink[i] -= f * is_boundary[j]
+        for iz in range(depth):
+            if state[base + iz] != ACTIVE:
+                power[base + iz] = 0.0
+                conductance[base + iz] = 0.0
+                sink[base + iz] = 0.0
 
 
 @njit(cache=True)
@@ -167,12 +179,15 @@ def surface_shares(c, top, offsets, G, r, state, mfrac, V, cfg, idx, share):
 
 
 @njit(cache=True)
-def advance(t_stop, clock, h, mfrac, state, top, t_eject, v_eject, columns,
+def advance(t_stop, clock, h, mfrac, state, top, t_eject, v_eject, columns, is_boundary,
             offsets, G, r, p, cfg, T, k, V, cp, power, conductance, sink, audit, max_steps):
     """Advance the state from clock[0] to t_stop [s] (at most max_steps steps).
 
-    clock = [t, steps]; arrays are updated in place. Returns OK, or NON_FINITE
-    (with clock[2] = the offending particle) if a rate or enthalpy is NaN/Inf.
+    clock = [t, steps, bad particle, heated depth]; arrays are updated in place.
+    The heated depth is the number of top layers that hold a particle warmer than
+    COLD_ENTHALPY; work is limited to it plus the stencil reach (deeper particles
+    are exactly at 300 K and their neighbours within ~1e-9 K of it). Returns OK, or NON_FINITE (with
+    clock[2] = the offending particle) if a rate is NaN/Inf.
     """
     nz = cfg.nz
     last = nz - cfg.boundary_layers
@@ -184,12 +199,20 @@ def advance(t_stop, clock, h, mfrac, state, top, t_eject, v_eject, columns,
     col_idx = np.zeros((n_cols, 3), dtype=np.int64)
     col_share = np.zeros((n_cols, 3))
     extra = np.zeros(h.size)
+    dm_top = np.zeros(n_cols)
     T_pe = p.phase_explosion_fraction * p.critical_temperature
+    reach = 0
+    for o in range(G.size):
+        reach = max(reach, abs(offsets[o, 2]))
     steps = 0
     while clock[0] < t_stop * (1.0 - 1e-14) and steps < max_steps:
         t = clock[0]
-        update_properties(h, state, mfrac, p, cfg, T, k, V, cp)
-        conduction(offsets, G, state, T, k, V, cfg, power, conductance, sink)
+        heated = int(clock[3])
+        for a in range(n_cols):
+            heated = max(heated, top[columns[a]] + 2)  # the surface and the layer below take energy
+        depth = min(nz, heated + reach)
+        update_properties(h, state, mfrac, p, cfg, depth, T, k, V, cp)
+        conduction(offsets, G, state, T, k, V, is_boundary, cfg, depth, power, conductance, sink)
         # surface rates at time t (for the step size)
         I_t = intensity(t, cfg.fluence, cfg.duration)
         for a in range(n_cols):
@@ -209,7 +232,7 @@ def advance(t_stop, clock, h, mfrac, state, top, t_eject, v_eject, columns,
         # step size
         dt = min(cfg.max_dt, t_stop - t)
         for i in range(h.size):
-            if state[i] != ACTIVE:
+            if i % nz >= depth or state[i] != ACTIVE:
                 continue
             rate = power[i] + extra[i]
             if not math.isfinite(rate):
@@ -224,10 +247,10 @@ def advance(t_stop, clock, h, mfrac, state, top, t_eject, v_eject, columns,
             if col_mdot[a] > 0.0:
                 dt = min(dt, cfg.max_mass_fraction * cfg.m0 / (col_mdot[a] * cfg.area))
         # energy deposited in [t, t + dt], exact pulse integral
-        for i in range(h.size):
-            extra[i] = 0.0
+        for a in range(n_cols):
+            for b in range(col_n[a]):
+                extra[col_idx[a, b]] = 0.0
         incident = fluence_between(t, t + dt, cfg.fluence, cfg.duration) * cfg.area
-        dm_top = np.zeros(n_cols)
         for a in range(n_cols):
             if col_n[a] == 0:
                 continue
@@ -246,11 +269,13 @@ def advance(t_stop, clock, h, mfrac, state, top, t_eject, v_eject, columns,
             for b in range(col_n[a]):
                 extra[col_idx[a, b]] += col_share[a, b] * q
         for i in range(h.size):
-            if state[i] == ACTIVE:
+            if i % nz < depth and state[i] == ACTIVE:
                 audit[SINK] += dt * sink[i]
                 m = mfrac[i] * cfg.m0
                 h[i] = h[i] + (dt * power[i] + extra[i]) / m
-            extra[i] = 0.0
+                extra[i] = 0.0
+                if h[i] > COLD_ENTHALPY and i % nz + 1 > clock[3]:
+                    clock[3] = i % nz + 1
         # evaporation: mass leaves the top particle with its enthalpy
         for a in range(n_cols):
             if col_n[a] == 0:
@@ -285,5 +310,5 @@ def advance(t_stop, clock, h, mfrac, state, top, t_eject, v_eject, columns,
         clock[0] = t + dt
         clock[1] += 1
         steps += 1
-    update_properties(h, state, mfrac, p, cfg, T, k, V, cp)
+    update_properties(h, state, mfrac, p, cfg, nz, T, k, V, cp)
     return OK

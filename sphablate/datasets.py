@@ -1,0 +1,600 @@
+"""Experimental datasets: cards (YAML metadata) and their measured points (CSV).
+
+A dataset is two files in one directory (``data/experimental/`` by default):
+
+``<id>.yaml`` -- the card::
+
+    format: sphablate-dataset/1
+    id: lutey2013_515nm_10ns_single
+    title: Lutey et al. 2013, 515 nm, 10 ns, single pulse
+    citation: "Lutey AH, Sozzi M, ... Appl Surf Sci 2013;285:300-8."
+    doi: 10.1016/j.apsusc.2013.08.054        # or null, with doi_note saying why
+    source_figure: "Zhong et al. 2024, Fig. 7 (triangles)"
+    wavelength_nm: 515
+    pulse_duration_ns: 10
+    pulse_mode: single                       # single | multi
+    fluence_range_J_cm2: [5, 35]
+    target: ...
+    surface: ...
+    depth_measurement: ...
+    solid_reflectivity: null                 # optional override of the material's R
+    figure_units: {fluence: J/cm2, depth: um}   # axis units of the source figure
+    accept_depth_um: [0, 10]                 # sanity bounds for imported points
+    points_file: lutey2013_515nm_10ns_single.csv
+    points: awaiting digitisation            # | digitised | synthetic
+
+``<points_file>`` -- the measured points, one per row, with the header
+``fluence_J_cm2,depth_um,depth_err_um,note`` (``depth_err_um`` may be empty).
+
+``points`` states where the rows stand: ``awaiting digitisation`` (the CSV holds
+the header only), ``digitised`` (rows read off the source figure) or
+``synthetic`` (made-up rows for tests; never mixed with measured data).
+:func:`check_all` enforces that the statement and the file agree.
+:func:`import_wpd` turns a WebPlotDigitizer CSV export into a points file.
+
+Never write a depth that was not measured: the points file holds only values
+read from the source (or, for ``synthetic`` cards under ``tests/``, values
+labelled as such).
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+import yaml
+
+__all__ = [
+    "DEFAULT_DIR", "FORMAT", "POINTS_COLUMNS", "POINTS_STATUSES", "Card", "DatasetError",
+    "check_all", "import_wpd", "load_card", "load_cards", "load_points", "read_wpd",
+]
+
+FORMAT = "sphablate-dataset/1"
+DEFAULT_DIR = Path("data/experimental")
+POINTS_COLUMNS = ("fluence_J_cm2", "depth_um", "depth_err_um", "note")
+AWAITING, DIGITISED, SYNTHETIC = "awaiting digitisation", "digitised", "synthetic"
+POINTS_STATUSES = (AWAITING, DIGITISED, SYNTHETIC)
+PULSE_MODES = ("single", "multi")
+_ID = re.compile(r"^[a-z0-9][a-z0-9_]*$")
+
+#: unit name -> factor to the card's canonical unit (J/cm2 for fluence, um for depth)
+FLUENCE_UNITS = {"J/cm2": 1.0, "mJ/cm2": 1e-3, "J/m2": 1e-4, "kJ/m2": 1e-1}
+DEPTH_UNITS = {"um": 1.0, "nm": 1e-3, "mm": 1e3, "m": 1e6}
+
+_REQUIRED = {
+    "format": str, "id": str, "title": str, "citation": str, "source_figure": str,
+    "wavelength_nm": (int, float), "pulse_duration_ns": (int, float), "pulse_mode": str,
+    "fluence_range_J_cm2": list, "target": str, "surface": str, "depth_measurement": str,
+    "points_file": str, "points": str,
+}
+_OPTIONAL = {
+    "doi": (str, type(None)), "doi_note": (str, type(None)), "laser": (str, type(None)),
+    "pulse_duration_note": (str, type(None)), "notes": (str, type(None)),
+    "solid_reflectivity": (int, float, type(None)), "figure_units": dict,
+    "accept_depth_um": list, "synthetic": bool,
+}
+
+
+class DatasetError(ValueError):
+    """A malformed card, points file or digitiser export; ``errors`` lists every problem."""
+
+    def __init__(self, errors: list[str] | str):
+        self.errors = [errors] if isinstance(errors, str) else list(errors)
+        super().__init__("\n".join(self.errors))
+
+
+@dataclass(frozen=True)
+class Card:
+    """A validated dataset card.
+
+    Attributes
+    ----------
+    id : str
+        Dataset id (lower case, digits and ``_``; equals the card's file stem).
+    path : Path
+        The card file.
+    data : dict
+        The card's fields as read (validated).
+    """
+
+    id: str
+    path: Path
+    data: dict = field(repr=False)
+
+    @property
+    def wavelength_nm(self) -> float:
+        """Laser wavelength [nm]."""
+        return float(self.data["wavelength_nm"])
+
+    @property
+    def pulse_duration_ns(self) -> float:
+        """Pulse duration [ns] used in the simulation."""
+        return float(self.data["pulse_duration_ns"])
+
+    @property
+    def fluence_range(self) -> tuple[float, float]:
+        """(lowest, highest) fluence of the source figure [J/cm2]."""
+        lo, hi = self.data["fluence_range_J_cm2"]
+        return float(lo), float(hi)
+
+    @property
+    def solid_reflectivity(self) -> float | None:
+        """Solid reflectivity override, or None for the material's own value."""
+        value = self.data.get("solid_reflectivity")
+        return None if value is None else float(value)
+
+    @property
+    def points_path(self) -> Path:
+        """The points CSV (relative paths are relative to the card's directory)."""
+        return self.path.parent / self.data["points_file"]
+
+    @property
+    def points_status(self) -> str:
+        """``awaiting digitisation``, ``digitised`` or ``synthetic``."""
+        return self.data["points"]
+
+    @property
+    def title(self) -> str:
+        return self.data["title"]
+
+    @property
+    def pulse_mode(self) -> str:
+        return self.data["pulse_mode"]
+
+    @property
+    def figure_units(self) -> dict:
+        """Axis units of the source figure: ``{"fluence": ..., "depth": ...}``."""
+        units = {"fluence": "J/cm2", "depth": "um"}
+        units.update(self.data.get("figure_units") or {})
+        return units
+
+    @property
+    def accept_depth_um(self) -> tuple[float, float]:
+        """Sanity bounds [um] for imported depths (not data: a guard against unit slips)."""
+        lo, hi = self.data.get("accept_depth_um") or (0.0, 20.0)
+        return float(lo), float(hi)
+
+    def points(self) -> pd.DataFrame:
+        """The measured points (see :func:`load_points`)."""
+        return load_points(self.points_path)
+
+    def laser_label(self) -> str:
+        """Short laser description, e.g. ``515 nm, 10 ns``."""
+        return f"{self.wavelength_nm:g} nm, {self.pulse_duration_ns:g} ns"
+
+
+# --------------------------------------------------------------------------
+# cards
+# --------------------------------------------------------------------------
+
+
+def _number(value) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+
+
+def _card_errors(doc: Any, path: Path) -> list[str]:
+    """Every problem of a parsed card (empty when valid)."""
+    if not isinstance(doc, dict):
+        return [f"{path}: a card must be a YAML mapping"]
+    errors = []
+    for key, kind in _REQUIRED.items():
+        if key not in doc:
+            errors.append(f"{path}: missing key {key!r}")
+        elif not isinstance(doc[key], kind) or isinstance(doc[key], bool):
+            errors.append(f"{path}: {key} = {doc[key]!r} has the wrong type")
+    for key, kind in _OPTIONAL.items():
+        if key in doc and not isinstance(doc[key], kind):
+            errors.append(f"{path}: {key} = {doc[key]!r} has the wrong type")
+    unknown = sorted(set(doc) - set(_REQUIRED) - set(_OPTIONAL))
+    if unknown:
+        errors.append(f"{path}: unknown keys {', '.join(unknown)} (allowed: "
+                      f"{', '.join(list(_REQUIRED) + list(_OPTIONAL))})")
+    if errors:
+        return errors
+    if doc["format"] != FORMAT:
+        errors.append(f"{path}: format = {doc['format']!r}, expected {FORMAT!r}")
+    if not _ID.match(doc["id"]):
+        errors.append(f"{path}: id = {doc['id']!r}: use lower case letters, digits and _")
+    elif doc["id"] != path.stem:
+        errors.append(f"{path}: id = {doc['id']!r} must equal the file name stem {path.stem!r}")
+    if not 200 <= doc["wavelength_nm"] <= 2000:
+        errors.append(f"{path}: wavelength_nm = {doc['wavelength_nm']} must be within 200-2000")
+    if not doc["pulse_duration_ns"] > 0:
+        errors.append(f"{path}: pulse_duration_ns must be > 0")
+    if doc["pulse_mode"] not in PULSE_MODES:
+        errors.append(f"{path}: pulse_mode = {doc['pulse_mode']!r}: one of {', '.join(PULSE_MODES)}")
+    rng = doc["fluence_range_J_cm2"]
+    if len(rng) != 2 or not all(_number(v) for v in rng) or not 0 < rng[0] <= rng[1]:
+        errors.append(f"{path}: fluence_range_J_cm2 = {rng!r}: [low, high] with 0 < low <= high")
+    if doc["points"] not in POINTS_STATUSES:
+        errors.append(f"{path}: points = {doc['points']!r}: one of "
+                      + ", ".join(repr(s) for s in POINTS_STATUSES))
+    if doc["points"] == SYNTHETIC and not doc.get("synthetic"):
+        errors.append(f"{path}: points = 'synthetic' needs 'synthetic: true' on the card")
+    if doc.get("synthetic") and doc["points"] != SYNTHETIC:
+        errors.append(f"{path}: a synthetic card must say points: synthetic")
+    if doc.get("doi") is None and not doc.get("doi_note"):
+        errors.append(f"{path}: doi is null: add doi_note saying why (never invent a DOI)")
+    R = doc.get("solid_reflectivity")
+    if R is not None and not 0 <= R < 1:
+        errors.append(f"{path}: solid_reflectivity = {R} must be in [0, 1)")
+    units = doc.get("figure_units") or {}
+    if set(units) - {"fluence", "depth"}:
+        errors.append(f"{path}: figure_units takes the keys fluence and depth")
+    if units.get("fluence", "J/cm2") not in FLUENCE_UNITS:
+        errors.append(f"{path}: figure_units.fluence = {units['fluence']!r}: one of "
+                      + ", ".join(FLUENCE_UNITS))
+    if units.get("depth", "um") not in DEPTH_UNITS:
+        errors.append(f"{path}: figure_units.depth = {units['depth']!r}: one of "
+                      + ", ".join(DEPTH_UNITS))
+    acc = doc.get("accept_depth_um")
+    if acc is not None and (len(acc) != 2 or not all(_number(v) for v in acc) or not 0 <= acc[0] < acc[1]):
+        errors.append(f"{path}: accept_depth_um = {acc!r}: [low, high] with 0 <= low < high")
+    return errors
+
+
+def load_card(path: str | Path) -> Card:
+    """Read and validate one card.
+
+    Raises
+    ------
+    DatasetError
+        Listing every problem of the card.
+    """
+    path = Path(path)
+    try:
+        doc = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise DatasetError(f"{path}: no such card") from None
+    except yaml.YAMLError as exc:
+        raise DatasetError(f"{path}: not valid YAML: " + " ".join(str(exc).split())) from None
+    errors = _card_errors(doc, path)
+    if errors:
+        raise DatasetError(errors)
+    return Card(doc["id"], path, doc)
+
+
+def card_paths(directory: str | Path = DEFAULT_DIR) -> list[Path]:
+    """Card files (``*.yaml``) of a dataset directory, sorted by name."""
+    return sorted(Path(directory).glob("*.yaml"))
+
+
+def load_cards(directory: str | Path = DEFAULT_DIR) -> dict[str, Card]:
+    """All cards of a directory, by id (raises DatasetError listing every bad card)."""
+    cards, errors = {}, []
+    for path in card_paths(directory):
+        try:
+            card = load_card(path)
+        except DatasetError as exc:
+            errors += exc.errors
+            continue
+        cards[card.id] = card
+    if errors:
+        raise DatasetError(errors)
+    return cards
+
+
+# --------------------------------------------------------------------------
+# points files
+# --------------------------------------------------------------------------
+
+
+def _float_cell(text: str, what: str, where: str, allow_empty: bool = False) -> float:
+    text = text.strip()
+    if not text and allow_empty:
+        return math.nan
+    try:
+        value = float(text)
+    except ValueError:
+        raise DatasetError(f"{where}: {what} = {text!r} is not a number") from None
+    if not math.isfinite(value):
+        raise DatasetError(f"{where}: {what} = {text!r} is not finite")
+    return value
+
+
+def load_points(path: str | Path) -> pd.DataFrame:
+    """Read a points CSV strictly.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``fluence_J_cm2`` [J/cm2], ``depth_um`` [um], ``depth_err_um``
+        [um, NaN when not given] and ``note`` (str); zero rows when the file
+        holds the header only.
+
+    Raises
+    ------
+    DatasetError
+        Missing file, wrong header, or a malformed row (named by line number).
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise DatasetError(f"{path}: no such points file")
+    rows, problems = [], []
+    with path.open(newline="", encoding="utf-8") as handle:
+        reader = csv.reader(handle)
+        header = next(reader, None)
+        if header is None or tuple(h.strip() for h in header) != POINTS_COLUMNS:
+            raise DatasetError(f"{path}:1: header must be {','.join(POINTS_COLUMNS)}, "
+                               f"not {','.join(header or [])!r}")
+        for row in reader:
+            where = f"{path}:{reader.line_num}"
+            if not row or all(not cell.strip() for cell in row):
+                continue
+            if len(row) != len(POINTS_COLUMNS):
+                problems.append(f"{where}: expected {len(POINTS_COLUMNS)} columns, found {len(row)}")
+                continue
+            try:
+                fluence = _float_cell(row[0], "fluence_J_cm2", where)
+                depth = _float_cell(row[1], "depth_um", where)
+                err = _float_cell(row[2], "depth_err_um", where, allow_empty=True)
+            except DatasetError as exc:
+                problems += exc.errors
+                continue
+            if fluence <= 0:
+                problems.append(f"{where}: fluence_J_cm2 = {fluence:g} must be > 0")
+            if depth < 0:
+                problems.append(f"{where}: depth_um = {depth:g} must be >= 0")
+            if not (math.isnan(err) or err >= 0):
+                problems.append(f"{where}: depth_err_um = {err:g} must be >= 0 or empty")
+            rows.append((fluence, depth, err, row[3].strip()))
+    if problems:
+        raise DatasetError(problems)
+    frame = pd.DataFrame(rows, columns=list(POINTS_COLUMNS))
+    return frame.astype({"fluence_J_cm2": float, "depth_um": float, "depth_err_um": float,
+                         "note": str})
+
+
+def write_points(frame: pd.DataFrame, path: str | Path) -> None:
+    """Write a points table with the standard header (atomically: temp file + rename)."""
+    path = Path(path)
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(POINTS_COLUMNS)
+    for row in frame.itertuples(index=False):
+        err = "" if row.depth_err_um is None or math.isnan(row.depth_err_um) else f"{row.depth_err_um:.6g}"
+        writer.writerow([f"{row.fluence_J_cm2:.6g}", f"{row.depth_um:.6g}", err, row.note])
+    part = path.with_name(path.name + ".part")
+    part.write_text(buffer.getvalue(), encoding="utf-8")
+    part.replace(path)
+
+
+def check_all(directory: str | Path = DEFAULT_DIR) -> list[dict]:
+    """Validate every card and its points file.
+
+    Checks each card's fields, that the points file exists with the right
+    header and well-formed rows, that ``points`` agrees with the file (header
+    only <=> ``awaiting digitisation``), that ids are unique and that no two
+    cards share a points file.
+
+    Returns
+    -------
+    list of dict
+        One summary per dataset: ``id``, ``points`` (status), ``n_points``,
+        ``fluence_range`` and ``points_file``.
+
+    Raises
+    ------
+    DatasetError
+        Listing every problem found (all cards are checked before raising).
+    """
+    directory = Path(directory)
+    paths = card_paths(directory)
+    errors: list[str] = []
+    if not directory.is_dir():
+        raise DatasetError(f"{directory}: no such dataset directory")
+    if not paths:
+        errors.append(f"{directory}: no dataset cards (*.yaml)")
+    summaries, used = [], {}
+    for path in paths:
+        try:
+            card = load_card(path)
+        except DatasetError as exc:
+            errors += exc.errors
+            continue
+        points_path = card.points_path.resolve()
+        if points_path in used:
+            errors.append(f"{path}: points_file {card.data['points_file']} is also used by {used[points_path]}")
+        used[points_path] = card.id
+        try:
+            points = card.points()
+        except DatasetError as exc:
+            errors += exc.errors
+            continue
+        n = len(points)
+        if card.points_status == AWAITING and n:
+            errors.append(f"{path}: points: awaiting digitisation, but {card.data['points_file']} "
+                          f"holds {n} rows (set points: digitised)")
+        if card.points_status != AWAITING and not n:
+            errors.append(f"{path}: points: {card.points_status}, but {card.data['points_file']} "
+                          "holds no rows (set points: awaiting digitisation)")
+        lo, hi = card.fluence_range
+        outside = points[(points.fluence_J_cm2 < 0.5 * lo) | (points.fluence_J_cm2 > 2 * hi)]
+        if len(outside):
+            errors.append(f"{path}: points at {', '.join(f'{f:g}' for f in outside.fluence_J_cm2)} "
+                          f"J/cm2 lie far outside fluence_range_J_cm2 {[lo, hi]}")
+        summaries.append({"id": card.id, "points": card.points_status, "n_points": n,
+                          "fluence_range": (lo, hi), "points_file": str(card.points_path)})
+    if errors:
+        raise DatasetError(errors)
+    return summaries
+
+
+# --------------------------------------------------------------------------
+# WebPlotDigitizer import
+# --------------------------------------------------------------------------
+
+
+def read_wpd(path: str | Path) -> list[tuple[int, float, float]]:
+    """Read a WebPlotDigitizer CSV export of one data series.
+
+    WebPlotDigitizer writes one ``x,y`` pair per line (``x`` the fluence, ``y``
+    the depth, in the figure's axis units); an "export all" file starts with a
+    series-name line and an ``X,Y`` line. Leading non-numeric lines are taken as
+    such headers; after the first data line every line must be a pair of numbers
+    (empty lines are skipped). A semicolon delimiter (European locale) is accepted.
+
+    Returns
+    -------
+    list of (line number, x, y)
+
+    Raises
+    ------
+    DatasetError
+        One message per malformed line, with its line number; or no data at all.
+    """
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8-sig")
+    except FileNotFoundError:
+        raise DatasetError(f"{path}: no such file") from None
+    rows, problems, started = [], [], False
+    for number, line in enumerate(text.splitlines(), start=1):
+        stripped = line.strip()
+        if not stripped:
+            continue
+        delimiter = ";" if ";" in stripped and "," not in stripped else ","
+        cells = [c.strip() for c in stripped.split(delimiter)]
+        while len(cells) > 2 and cells[-1] == "":
+            cells.pop()  # trailing delimiter
+        numeric = []
+        for cell in cells:
+            try:
+                numeric.append(float(cell))
+            except ValueError:
+                numeric.append(None)
+        if not started and any(v is None for v in numeric):
+            continue  # header line (series name, "X,Y")
+        started = True
+        where = f"{path}:{number}"
+        if len(cells) != 2:
+            problems.append(f"{where}: expected 2 columns (fluence, depth), found {len(cells)}: {stripped!r}")
+        elif any(v is None for v in numeric):
+            problems.append(f"{where}: not a pair of numbers: {stripped!r}")
+        elif not all(math.isfinite(v) for v in numeric):
+            problems.append(f"{where}: non-finite value: {stripped!r}")
+        else:
+            rows.append((number, numeric[0], numeric[1]))
+    if problems:
+        raise DatasetError(problems)
+    if not rows:
+        raise DatasetError(f"{path}: no data rows (expected fluence,depth pairs)")
+    return rows
+
+
+def import_wpd(export: str | Path, card: Card, *, fluence_unit: str | None = None,
+               depth_unit: str | None = None, note: str | None = None, replace: bool = False,
+               fluence_tolerance: float = 0.15, write: bool = True) -> pd.DataFrame:
+    """Turn a WebPlotDigitizer export into a dataset's points file.
+
+    Each row is converted from the figure's units (the card's ``figure_units``
+    unless given) to J/cm2 and um and checked: fluence > 0 and within the card's
+    ``fluence_range_J_cm2`` widened by ``fluence_tolerance`` of its span on each
+    side; depth within ``accept_depth_um``. Any failing row is refused with its
+    line number and nothing is written. On success the points file is replaced
+    and the card's ``points:`` line is set to ``digitised``.
+
+    Parameters
+    ----------
+    export : path
+        The WebPlotDigitizer CSV (x = fluence, y = depth).
+    card : Card
+        The dataset.
+    fluence_unit, depth_unit : str, optional
+        Axis units of the export (keys of :data:`FLUENCE_UNITS` / :data:`DEPTH_UNITS`).
+    note : str, optional
+        Text for each row's ``note`` (default names the export file and the source figure).
+    replace : bool
+        Allow replacing a points file that already holds rows.
+    fluence_tolerance : float
+        Allowed overshoot of the fluence range, as a fraction of its span.
+    write : bool
+        False: check and return the table without writing anything.
+
+    Returns
+    -------
+    pandas.DataFrame
+        The new points, sorted by fluence.
+
+    Raises
+    ------
+    DatasetError
+        Malformed or out-of-range rows (with line numbers), unknown units,
+        existing points without ``replace``.
+    """
+    units = card.figure_units
+    f_unit, d_unit = fluence_unit or units["fluence"], depth_unit or units["depth"]
+    if f_unit not in FLUENCE_UNITS:
+        raise DatasetError(f"fluence unit {f_unit!r}: one of {', '.join(FLUENCE_UNITS)}")
+    if d_unit not in DEPTH_UNITS:
+        raise DatasetError(f"depth unit {d_unit!r}: one of {', '.join(DEPTH_UNITS)}")
+    rows = read_wpd(export)
+    lo, hi = card.fluence_range
+    slack = fluence_tolerance * max(hi - lo, 0.1 * hi)
+    f_lo, f_hi = max(lo - slack, 0.0), hi + slack
+    d_lo, d_hi = card.accept_depth_um
+    problems, table = [], []
+    label = note or f"WebPlotDigitizer export {Path(export).name} of {card.data['source_figure']}"
+    for number, x, y in rows:
+        where = f"{export}:{number}"
+        fluence, depth = x * FLUENCE_UNITS[f_unit], y * DEPTH_UNITS[d_unit]
+        if not fluence > 0:
+            problems.append(f"{where}: fluence {x:g} {f_unit} must be > 0")
+        elif not f_lo <= fluence <= f_hi:
+            problems.append(f"{where}: fluence {fluence:g} J/cm2 (from {x:g} {f_unit}) is outside the "
+                            f"dataset's range {lo:g}-{hi:g} J/cm2 (+/- {fluence_tolerance:.0%} of the span); "
+                            "check the x axis calibration and --fluence-unit")
+        if not d_lo <= depth <= d_hi:
+            problems.append(f"{where}: depth {depth:g} um (from {y:g} {d_unit}) is outside the accepted "
+                            f"{d_lo:g}-{d_hi:g} um; check the y axis calibration and --depth-unit"
+                            + (" (a slightly negative value is digitising noise: fix the export by hand)"
+                               if depth < 0 else ""))
+        table.append((fluence, depth, math.nan, label))
+    if problems:
+        raise DatasetError(problems)
+    frame = pd.DataFrame(table, columns=list(POINTS_COLUMNS)).sort_values("fluence_J_cm2",
+                                                                          kind="stable")
+    frame = frame.reset_index(drop=True)
+    if not write:
+        return frame
+    existing = load_points(card.points_path) if card.points_path.exists() else None
+    if existing is not None and len(existing) and not replace:
+        raise DatasetError(f"{card.points_path} already holds {len(existing)} points: "
+                           "pass --replace to overwrite them")
+    write_points(frame, card.points_path)
+    _set_points_status(card, DIGITISED if card.points_status != SYNTHETIC else SYNTHETIC)
+    return frame
+
+
+def _set_points_status(card: Card, status: str) -> None:
+    """Rewrite the card's ``points:`` line in place (keeps comments and layout)."""
+    text = card.path.read_text(encoding="utf-8")
+    new, count = re.subn(r"^points:[^\n#]*", f"points: {status}", text, count=1, flags=re.M)
+    if count != 1:
+        raise DatasetError(f"{card.path}: no top-level 'points:' line to update")
+    if new != text:
+        part = card.path.with_name(card.path.name + ".part")
+        part.write_text(new, encoding="utf-8")
+        part.replace(card.path)
+
+
+def points_table(cards: dict[str, Card]) -> dict[str, pd.DataFrame]:
+    """The points of each card, by id."""
+    return {key: card.points() for key, card in cards.items()}
+
+
+def summary_lines(summaries: list[dict]) -> list[str]:
+    """Human-readable lines for ``sphablate data check``."""
+    width = max((len(s["id"]) for s in summaries), default=2)
+    lines = [f"{'id':<{width}}  {'points':<22}  n  fluence range (J/cm2)"]
+    for s in summaries:
+        lo, hi = s["fluence_range"]
+        lines.append(f"{s['id']:<{width}}  {s['points']:<22}  {s['n_points']:<2} {lo:g}-{hi:g}")
+    return lines
+

@@ -1,0 +1,488 @@
+"""A validation study: from a study config and dataset cards to runs, and back to tables.
+
+The workflow (``Snakefile``, ``workflow/rules/*.smk``) only calls these pure
+functions; they are unit-tested without Snakemake.
+
+Expansion
+---------
+Each dataset of the study (by default every card in ``datasets_dir``) is swept
+over ``fluence_points`` fluences evenly spaced across its card's
+``fluence_range_J_cm2``, plus every fluence that has a measured point, each
+rounded to :data:`FLUENCE_DECIMALS` decimals. Each fluence is run for each
+variant that applies to the dataset. The scene of one run is, merged in this
+order (later wins)::
+
+    config.scene  <-  card (wavelength, pulse duration, solid_reflectivity)
+                  <-  config.resolution  <-  dataset options.scene
+                  <-  config.variants[variant]  <-  {laser.fluence_J_cm2: F}
+
+Runs are named by what they simulate, not by dataset: datasets that share a
+laser (Lutey 515 nm single and multi-pulse) share their runs. A run is
+``runs/<condition>/<variant>/<F-tag>.nc`` with a condition such as
+``515nm_10ns`` (``_R0p800`` appended for a solid-reflectivity override and
+``_<dataset>`` for dataset-specific scene overrides) and a fluence tag such as
+``F12p900``; all parts are wildcard-safe (no dots, no slashes).
+
+The study also runs one "evolution" scene (Figs 5-6): variant ``evolution``.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from sphablate.datasets import Card, load_cards
+from sphablate.scene import Scene
+
+__all__ = [
+    "EVOLUTION", "FLUENCE_DECIMALS", "Plan", "Run", "StudyError", "collect_depths",
+    "condition_id", "fluence_grid", "fluence_tag", "make_plan", "parse_fluence_tag",
+]
+
+FLUENCE_DECIMALS = 3
+EVOLUTION = "evolution"
+_TAG = re.compile(r"^F(\d+)p(\d{%d})$" % FLUENCE_DECIMALS)
+_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_-]*$")
+
+
+class StudyError(ValueError):
+    """An inconsistent study config (unknown dataset, variant or figure entry)."""
+
+
+# --------------------------------------------------------------------------
+# nested scene dicts
+# --------------------------------------------------------------------------
+
+
+def _merge(base: dict, updates: dict) -> dict:
+    """Deep copy of ``base`` with ``updates`` merged in (mappings merge, other values replace)."""
+    merged = copy.deepcopy(base)
+    for key, value in updates.items():
+        if isinstance(value, dict) and isinstance(merged.get(key), dict):
+            merged[key] = _merge(merged[key], value)
+        else:
+            merged[key] = copy.deepcopy(value)
+    return merged
+
+
+def _undot(updates: dict) -> dict:
+    """``{"a.b": 1, "c": {"d.e": 2}}`` -> ``{"a": {"b": 1}, "c": {"d": {"e": 2}}}``."""
+    nested: dict = {}
+    for key, value in updates.items():
+        *sections, leaf = str(key).split(".")
+        item = {leaf: _undot(value) if isinstance(value, dict) else copy.deepcopy(value)}
+        for section in reversed(sections):
+            item = {section: item}
+        nested = _merge(nested, item)
+    return nested
+
+
+# --------------------------------------------------------------------------
+# names
+# --------------------------------------------------------------------------
+
+
+def fluence_tag(fluence: float) -> str:
+    """Wildcard-safe fluence tag: ``12.9 -> "F12p900"`` (rounded to 3 decimals).
+
+    >>> fluence_tag(0.5), fluence_tag(46.5)
+    ('F0p500', 'F46p500')
+    """
+    if not (math.isfinite(fluence) and fluence > 0):
+        raise StudyError(f"fluence {fluence!r} must be a positive number")
+    return "F" + f"{fluence:.{FLUENCE_DECIMALS}f}".replace(".", "p")
+
+
+def parse_fluence_tag(tag: str) -> float:
+    """Inverse of :func:`fluence_tag`: ``"F12p900" -> 12.9``."""
+    match = _TAG.match(tag)
+    if not match:
+        raise StudyError(f"{tag!r} is not a fluence tag like F12p900")
+    return float(f"{match.group(1)}.{match.group(2)}")
+
+
+def _number_tag(value: float) -> str:
+    return f"{value:g}".replace(".", "p").replace("-", "m").replace("+", "")
+
+
+def condition_id(card: Card, dataset_scene: dict | None = None) -> str:
+    """Name of the simulated condition of a dataset, e.g. ``515nm_10ns`` or ``1064nm_0p5ns``.
+
+    ``_R<r>`` is appended for a solid-reflectivity override on the card and
+    ``_<dataset id>`` when the study gives the dataset its own scene overrides.
+    """
+    name = f"{_number_tag(card.wavelength_nm)}nm_{_number_tag(card.pulse_duration_ns)}ns"
+    if card.solid_reflectivity is not None:
+        name += "_R" + f"{card.solid_reflectivity:.3f}".replace(".", "p")
+    if dataset_scene:
+        name += "_" + card.id
+    return name
+
+
+def fluence_grid(card: Card, n: int, measured=(), include_measured: bool = True) -> list[float]:
+    """The fluences [J/cm2] to simulate for a dataset.
+
+    Parameters
+    ----------
+    card : Card
+    n : int
+        Points evenly spaced over the card's fluence range, ends included
+        (``n = 1``: the middle of the range).
+    measured : sequence of float
+        Fluences of the measured points [J/cm2].
+    include_measured : bool
+        Add the measured fluences to the grid.
+
+    Returns
+    -------
+    list of float
+        Sorted, unique, each rounded to :data:`FLUENCE_DECIMALS` decimals.
+    """
+    lo, hi = card.fluence_range
+    if n < 1:
+        raise StudyError(f"fluence_points = {n}: must be >= 1")
+    grid = [0.5 * (lo + hi)] if n == 1 else list(np.linspace(lo, hi, n))
+    if include_measured:
+        grid += [float(f) for f in measured]
+    return sorted({round(float(f), FLUENCE_DECIMALS) for f in grid})
+
+
+# --------------------------------------------------------------------------
+# the plan
+# --------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Run:
+    """One simulation: where it goes and its (validated) scene as a nested dict."""
+
+    condition: str
+    variant: str
+    fluence: float
+    scene: dict = field(repr=False, hash=False, compare=False)
+    dimension: int = 3
+
+    @property
+    def tag(self) -> str:
+        return fluence_tag(self.fluence)
+
+    @property
+    def key(self) -> tuple[str, str, str]:
+        """(condition, variant, fluence tag): the run's wildcards."""
+        return self.condition, self.variant, self.tag
+
+    def path(self, root: str = "results/{study}") -> str:
+        """Relative path of the run's netCDF under ``root``."""
+        return f"{root}/runs/{self.condition}/{self.variant}/{self.tag}.nc"
+
+
+@dataclass
+class Plan:
+    """Everything the workflow needs from a study config.
+
+    Attributes
+    ----------
+    study : str
+        Study name (output folders ``results/<study>``, ``reports/<study>``).
+    cards : dict of Card
+        The study's datasets, by id.
+    runs : dict
+        (condition, variant, tag) -> :class:`Run`, each simulated once.
+    entries : list of dict
+        One per (dataset, variant, fluence): ``dataset``, ``variant``,
+        ``fluence``, ``run`` (the key into ``runs``).
+    pairs : list of (dataset, variant)
+        The simulated combinations, in config order.
+    variants : list of str
+        All variant names used, in config order.
+    evolution : Run
+        The Figs 5-6 run.
+    depth_figures : list of dict
+        ``name``, ``datasets``, ``title`` of each depth-vs-fluence figure.
+    config : dict
+        The config the plan was made from.
+    """
+
+    study: str
+    cards: dict
+    runs: dict
+    entries: list
+    pairs: list
+    variants: list
+    evolution: Run
+    depth_figures: list
+    config: dict
+
+    def run_paths(self, root: str | None = None) -> list[str]:
+        """Paths of every run netCDF (the evolution run included)."""
+        root = root or f"results/{self.study}"
+        return [run.path(root) for run in self.runs.values()]
+
+    def dataset_run_paths(self, root: str | None = None) -> list[str]:
+        """Paths of the runs that enter ``depths.nc`` (one per entry, unique)."""
+        root = root or f"results/{self.study}"
+        return sorted({self.runs[e["run"]].path(root) for e in self.entries})
+
+    def points_files(self) -> list[str]:
+        return [str(card.points_path) for card in self.cards.values()]
+
+    def card_files(self) -> list[str]:
+        return [str(card.path) for card in self.cards.values()]
+
+
+def _check_name(kind: str, name: str) -> None:
+    if not isinstance(name, str) or not _NAME.match(name) or name == EVOLUTION and kind == "variant":
+        raise StudyError(f"{kind} name {name!r}: letters, digits, _ and - only"
+                         + (f" (and not {EVOLUTION!r}, which is reserved)" if kind == "variant" else ""))
+
+
+def _validated(scene: dict, what: str) -> tuple[dict, int]:
+    """The scene completed with defaults (raises StudyError naming ``what``)."""
+    from sphablate.scene import SceneError
+
+    try:
+        resolved = Scene.from_dict(scene)
+    except SceneError as exc:
+        raise StudyError(f"{what}: invalid scene:\n" + "\n".join(exc.errors)) from None
+    return resolved.data, resolved.get("domain.dimension")
+
+
+def _selected_ids(config: dict, cards: dict) -> list[str]:
+    select = config["datasets"].get("select", "all")
+    if select == "all":
+        return list(cards)
+    missing = [d for d in select if d not in cards]
+    if missing:
+        raise StudyError(f"datasets.select: no card for {', '.join(missing)} in {config['datasets_dir']} "
+                         f"(cards: {', '.join(cards)})")
+    return list(select)
+
+
+def make_plan(config: dict, basedir: str | Path = ".") -> Plan:
+    """Expand a (schema-validated) study config into runs and collection entries.
+
+    Parameters
+    ----------
+    config : dict
+        The study config (see ``workflow/schemas/config.schema.yaml``).
+    basedir : path
+        Directory that relative paths in the config (``datasets_dir``) start from.
+
+    Raises
+    ------
+    StudyError
+        Unknown dataset, variant or figure dataset; an invalid scene; two
+        datasets whose runs would share a path with different scenes.
+    DatasetError
+        A malformed card or points file.
+    """
+    config = copy.deepcopy(config)
+    data_dir = Path(basedir) / config["datasets_dir"]
+    all_cards = load_cards(data_dir)
+    ids = _selected_ids(config, all_cards)
+    cards = {i: all_cards[i] for i in ids}
+    variants_cfg = config["variants"]
+    for name in variants_cfg:
+        _check_name("variant", name)
+    options = config["datasets"].get("options") or {}
+    unknown = [d for d in options if d not in all_cards]
+    if unknown:
+        raise StudyError(f"datasets.options: no card for {', '.join(unknown)}")
+    common = _undot(config.get("scene") or {})
+    resolution = _undot(config.get("resolution") or {})
+    n_default = config["fluence_points"]
+    include_measured = config.get("include_measured_fluences", True)
+
+    runs: dict = {}
+    entries, pairs, used_variants = [], [], []
+
+    def add_run(condition, variant, fluence, scene, what):
+        data, dimension = _validated(scene, what)
+        run = Run(condition, variant, fluence, data, dimension)
+        previous = runs.get(run.key)
+        if previous is not None and previous.scene != run.scene:
+            raise StudyError(f"{what}: run {run.path()} would have two different scenes; "
+                             "give the dataset its own condition")
+        runs.setdefault(run.key, run)
+        return run.key
+
+    for dataset in ids:
+        card = cards[dataset]
+        opts = options.get(dataset) or {}
+        own_scene = _undot(opts.get("scene") or {})
+        condition = condition_id(card, own_scene)
+        laser = {"wavelength_nm": card.wavelength_nm, "pulse_duration_ns": card.pulse_duration_ns}
+        if card.solid_reflectivity is not None:
+            laser["solid_reflectivity"] = card.solid_reflectivity
+        base = _merge(_merge(_merge(common, {"laser": laser}), resolution), own_scene)
+        points = card.points()
+        grid = fluence_grid(card, opts.get("fluence_points", n_default),
+                            points["fluence_J_cm2"].tolist(), include_measured)
+        for variant in opts.get("variants", ["full"]):
+            if variant not in variants_cfg:
+                raise StudyError(f"datasets.options.{dataset}.variants: unknown variant {variant!r} "
+                                 f"(variants: {', '.join(variants_cfg)})")
+            if variant not in used_variants:
+                used_variants.append(variant)
+            pairs.append((dataset, variant))
+            scene_v = _merge(base, _undot(variants_cfg[variant] or {}))
+            for fluence in grid:
+                scene = _merge(scene_v, {"laser": {"fluence_J_cm2": fluence}})
+                key = add_run(condition, variant, fluence, scene,
+                              f"dataset {dataset}, variant {variant}, {fluence:g} J/cm2")
+                entries.append({"dataset": dataset, "variant": variant, "fluence": fluence, "run": key})
+
+    evo_cfg = config["evolution"]
+    evo_laser = {"wavelength_nm": evo_cfg["wavelength_nm"], "pulse_duration_ns": evo_cfg["pulse_duration_ns"],
+                 "fluence_J_cm2": round(float(evo_cfg["fluence_J_cm2"]), FLUENCE_DECIMALS)}
+    evo_res = resolution if evo_cfg.get("resolution") is None else _undot(evo_cfg["resolution"])
+    evo_scene = _merge(_merge(_merge(common, evo_res), _undot(evo_cfg.get("scene") or {})),
+                       {"laser": evo_laser,
+                        "output": {"snapshot_times_ns": list(evo_cfg["snapshot_times_ns"]),
+                                   "probe_depths_um": list(evo_cfg["probe_depths_um"])}})
+    evo_condition = f"{_number_tag(evo_laser['wavelength_nm'])}nm_{_number_tag(evo_laser['pulse_duration_ns'])}ns"
+    evo_key = add_run(evo_condition, EVOLUTION, evo_laser["fluence_J_cm2"], evo_scene, "evolution (Figs 5-6)")
+
+    figures = []
+    for figure in config.get("depth_figures") or []:
+        _check_name("figure", figure["name"])
+        missing = [d for d in figure["datasets"] if d not in cards]
+        if missing:
+            raise StudyError(f"depth_figures {figure['name']}: datasets not in the study: {', '.join(missing)}")
+        figures.append({"name": figure["name"], "datasets": list(figure["datasets"]),
+                        "title": figure.get("title") or ""})
+    names = [f["name"] for f in figures]
+    if len(set(names)) != len(names):
+        raise StudyError(f"depth_figures: duplicate names in {names}")
+    return Plan(config["study"], cards, runs, entries, pairs, used_variants, runs[evo_key], figures, config)
+
+
+# --------------------------------------------------------------------------
+# collection
+# --------------------------------------------------------------------------
+
+#: run-file scalar -> (depths.nc name, factor, units, long name)
+COLLECTED = {
+    "ablation_depth": ("ablation_depth", 1e6, "um", "ablation depth on the beam axis at the end of the run"),
+    "depth_phase_explosion": ("depth_phase_explosion", 1e6, "um", "part of the depth removed by phase explosion"),
+    "depth_evaporation": ("depth_evaporation", 1e6, "um", "part of the depth removed by evaporation"),
+    "peak_surface_temperature": ("peak_surface_temperature", 1.0, "K", "highest surface temperature on the beam axis"),
+    "energy_balance_error": ("energy_balance_error", 1.0, "1", "relative error of the run's energy audit"),
+}
+
+
+def _run_value(ds: xr.Dataset, name: str) -> float:
+    if name == "wall_time_s":
+        return float(ds.attrs["wall_time_s"])
+    if name == "n_steps":
+        return float(ds.attrs["n_steps"])
+    return float(ds[name].values)
+
+
+def collect_depths(plan: Plan, run_files: dict[tuple, str | Path]) -> xr.Dataset:
+    """Gather the runs of a study into one Dataset on (dataset, variant, fluence).
+
+    Parameters
+    ----------
+    plan : Plan
+    run_files : dict
+        Run key (condition, variant, tag) -> netCDF path, for every run the
+        plan's entries use.
+
+    Returns
+    -------
+    xarray.Dataset
+        ``ablation_depth``, ``depth_phase_explosion``, ``depth_evaporation`` [um],
+        ``peak_surface_temperature`` [K], ``wall_time_s`` [s], ``n_steps`` and
+        ``energy_balance_error`` on (dataset, variant, fluence) -- NaN where a
+        combination was not simulated; ``run`` (the run file, relative path);
+        the measured points ``measured_fluence`` [J/cm2], ``measured_depth`` and
+        ``measured_depth_err`` [um] on (dataset, point) -- NaN padded -- with
+        ``points_status`` and the laser of each dataset.
+
+    Raises
+    ------
+    ValueError
+        A run file whose scene differs from the plan's (a stale or foreign file).
+    """
+    datasets = list(plan.cards)
+    variants = list(plan.variants)
+    fluences = sorted({e["fluence"] for e in plan.entries})
+    shape = (len(datasets), len(variants), len(fluences))
+    names = [*COLLECTED, "wall_time_s", "n_steps"]
+    values = {name: np.full(shape, np.nan) for name in names}
+    run_label = np.full(shape, "", dtype=object)
+    cache: dict = {}
+    for entry in plan.entries:
+        key = entry["run"]
+        if key not in cache:
+            path = run_files[key]
+            with xr.open_dataset(path) as ds:
+                stored = Scene.from_dict(_yaml_scene(ds.attrs["scene"])).data
+                if stored != plan.runs[key].scene:
+                    raise ValueError(f"{path}: its scene differs from the study's (stale file?)")
+                cache[key] = {name: _run_value(ds, name) for name in names}
+        i, j = datasets.index(entry["dataset"]), variants.index(entry["variant"])
+        k = fluences.index(entry["fluence"])
+        for name in names:
+            values[name][i, j, k] = cache[key][name]
+        run_label[i, j, k] = plan.runs[key].path(f"results/{plan.study}")
+    dims = ("dataset", "variant", "fluence")
+    data = {}
+    for name in names:
+        if name in COLLECTED:
+            new, factor, units, long_name = COLLECTED[name]
+            data[new] = (dims, values[name] * factor, {"units": units, "long_name": long_name})
+    data["wall_time_s"] = (dims, values["wall_time_s"], {"units": "s", "long_name": "wall time of the run"})
+    data["n_steps"] = (dims, values["n_steps"], {"units": "1", "long_name": "time steps of the run"})
+    data["run"] = (dims, run_label.astype(str), {"long_name": "run file (relative to the workflow directory)"})
+
+    points = {d: plan.cards[d].points() for d in datasets}
+    n_point = max([len(p) for p in points.values()] + [0])
+    mp = {name: np.full((len(datasets), n_point), np.nan)
+          for name in ("fluence_J_cm2", "depth_um", "depth_err_um")}
+    for i, d in enumerate(datasets):
+        for name in mp:
+            mp[name][i, :len(points[d])] = points[d][name].to_numpy()
+    data["measured_fluence"] = (("dataset", "point"), mp["fluence_J_cm2"],
+                                {"units": "J/cm2", "long_name": "fluence of a measured point"})
+    data["measured_depth"] = (("dataset", "point"), mp["depth_um"],
+                              {"units": "um", "long_name": "measured ablation depth (from the dataset's points file)"})
+    data["measured_depth_err"] = (("dataset", "point"), mp["depth_err_um"],
+                                  {"units": "um", "long_name": "uncertainty of the measured depth (NaN: not given)"})
+    cards = [plan.cards[d] for d in datasets]
+    data["points_status"] = ("dataset", np.array([c.points_status for c in cards], dtype=str),
+                             {"long_name": "state of the measured points: awaiting digitisation | digitised | synthetic"})
+    data["n_measured_points"] = ("dataset", np.array([len(points[d]) for d in datasets]),
+                                 {"units": "1", "long_name": "number of measured points"})
+    coords = {
+        "dataset": ("dataset", datasets),
+        "variant": ("variant", variants),
+        "fluence": ("fluence", np.asarray(fluences, dtype=float), {"units": "J/cm2", "long_name": "laser fluence"}),
+        "wavelength_nm": ("dataset", [c.wavelength_nm for c in cards], {"units": "nm", "long_name": "laser wavelength"}),
+        "pulse_duration_ns": ("dataset", [c.pulse_duration_ns for c in cards], {"units": "ns", "long_name": "pulse duration"}),
+        "title": ("dataset", [c.title for c in cards]),
+    }
+    attrs = {
+        "title": f"sphablate study {plan.study}: ablation depth against fluence",
+        "study": plan.study,
+        "variants": "; ".join(f"{v}: {plan.config['variants'][v] or {}}" for v in variants),
+        "resolution": str(plan.config.get("resolution") or {}),
+        "note": "NaN where a (dataset, variant, fluence) combination was not simulated; measured "
+                "points are padded with NaN along 'point'. Depths are in um.",
+        "Conventions": "CF-1.8",
+    }
+    return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+def _yaml_scene(text: str) -> Any:
+    from sphablate.scene import load_yaml
+
+    return load_yaml(text)

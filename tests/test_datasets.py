@@ -1,0 +1,223 @@
+"""Dataset cards, points files, WebPlotDigitizer import and the ``sphablate data`` commands."""
+
+import shutil
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from sphablate import cli, datasets
+from sphablate.datasets import DatasetError
+
+REPO = Path(__file__).resolve().parents[1]
+DATA = REPO / "data" / "experimental"
+FIVE = ["colina2011_1064nm_35ns", "colina2011_532nm_10ns", "lutey2013_1064nm_0p5ns",
+        "lutey2013_515nm_10ns_multi", "lutey2013_515nm_10ns_single"]
+
+
+@pytest.fixture
+def data_dir(tmp_path):
+    """A writable copy of data/experimental."""
+    target = tmp_path / "experimental"
+    shutil.copytree(DATA, target)
+    return target
+
+
+def write_export(path, text):
+    path.write_text(text)
+    return path
+
+
+# --------------------------------------------------------------------------
+# the shipped cards
+# --------------------------------------------------------------------------
+
+
+def test_the_five_cards_are_valid_and_await_digitisation():
+    summaries = datasets.check_all(DATA)
+    assert [s["id"] for s in summaries] == FIVE
+    for s in summaries:
+        # the measured values are not reachable: header-only files, stated on the card
+        assert s["points"] == "awaiting digitisation" and s["n_points"] == 0
+        text = Path(s["points_file"]).read_text().strip().splitlines()
+        assert text == ["fluence_J_cm2,depth_um,depth_err_um,note"]
+
+
+def test_cards_carry_the_laser_and_ranges_of_datasets_md():
+    cards = datasets.load_cards(DATA)
+    expect = {
+        "lutey2013_515nm_10ns_single": (515, 10, (5, 35), "single"),
+        "lutey2013_515nm_10ns_multi": (515, 10, (5, 35), "multi"),
+        "lutey2013_1064nm_0p5ns": (1064, 0.5, (0.5, 20), "single"),
+        "colina2011_532nm_10ns": (532, 10, (8.7, 21.1), "single"),
+        "colina2011_1064nm_35ns": (1064, 35, (9, 46.5), "single"),
+    }
+    for key, (wl, tau, rng, mode) in expect.items():
+        card = cards[key]
+        assert (card.wavelength_nm, card.pulse_duration_ns, card.fluence_range, card.pulse_mode) == \
+            (wl, tau, rng, mode)
+        assert card.solid_reflectivity is None
+    assert cards["lutey2013_515nm_10ns_single"].data["doi"] == "10.1016/j.apsusc.2013.08.054"
+    for key in ("colina2011_532nm_10ns", "colina2011_1064nm_35ns"):
+        assert cards[key].data["doi"] is None          # not given: never invented
+        assert "no doi is given" in cards[key].data["doi_note"].lower()
+
+
+# --------------------------------------------------------------------------
+# card and points validation
+# --------------------------------------------------------------------------
+
+
+def test_bad_card_fields_are_all_reported(data_dir):
+    path = data_dir / "colina2011_532nm_10ns.yaml"
+    text = path.read_text().replace("wavelength_nm: 532", "wavelength_nm: 5320")
+    text = text.replace("pulse_mode: single", "pulse_mode: burst")
+    path.write_text(text)
+    with pytest.raises(DatasetError) as err:
+        datasets.check_all(data_dir)
+    message = str(err.value)
+    assert "wavelength_nm = 5320" in message and "pulse_mode = 'burst'" in message
+
+
+def test_id_must_match_file_name(data_dir):
+    shutil.copy(data_dir / "colina2011_532nm_10ns.yaml", data_dir / "other.yaml")
+    with pytest.raises(DatasetError, match="must equal the file name stem 'other'"):
+        datasets.check_all(data_dir)
+
+
+def test_status_and_file_must_agree(data_dir):
+    csv = data_dir / "colina2011_532nm_10ns.csv"
+    csv.write_text(csv.read_text() + "10.0,0.5,,from a figure\n")
+    with pytest.raises(DatasetError, match="awaiting digitisation, but .* holds 1 rows"):
+        datasets.check_all(data_dir)
+
+
+def test_malformed_points_row_is_named_by_line(data_dir):
+    csv = data_dir / "colina2011_532nm_10ns.csv"
+    csv.write_text(csv.read_text() + "10.0,0.5,,ok\n12.0,abc,,bad\n")
+    with pytest.raises(DatasetError, match=r"colina2011_532nm_10ns.csv:3: depth_um = 'abc'"):
+        datasets.load_points(csv)
+
+
+def test_wrong_points_header_is_refused(data_dir):
+    csv = data_dir / "colina2011_532nm_10ns.csv"
+    csv.write_text("fluence,depth\n")
+    with pytest.raises(DatasetError, match=":1: header must be"):
+        datasets.load_points(csv)
+
+
+# --------------------------------------------------------------------------
+# WebPlotDigitizer import
+# --------------------------------------------------------------------------
+
+
+def test_import_wpd_writes_points_and_marks_the_card(data_dir, tmp_path):
+    export = write_export(tmp_path / "wpd.csv", "Dataset\nX,Y\n12.9,0.61\n9.0,0.40\n\n17.4,0.85\n")
+    card = datasets.load_card(data_dir / "colina2011_1064nm_35ns.yaml")
+    frame = datasets.import_wpd(export, card)
+    assert frame["fluence_J_cm2"].tolist() == [9.0, 12.9, 17.4]        # sorted
+    points = datasets.load_points(card.points_path)
+    assert points["depth_um"].tolist() == [0.40, 0.61, 0.85]
+    assert points["depth_err_um"].isna().all()
+    assert "WebPlotDigitizer export wpd.csv" in points["note"][0]
+    assert datasets.load_card(card.path).points_status == "digitised"
+    assert "# Solid reflectivity override" in card.path.read_text()      # comments kept
+    datasets.check_all(data_dir)                                          # consistent again
+
+
+def test_import_wpd_converts_units(data_dir, tmp_path):
+    export = write_export(tmp_path / "wpd.csv", "120000,610\n")         # J/m2 and nm
+    card = datasets.load_card(data_dir / "colina2011_1064nm_35ns.yaml")
+    frame = datasets.import_wpd(export, card, fluence_unit="J/m2", depth_unit="nm", write=False)
+    assert frame["fluence_J_cm2"].tolist() == [12.0]
+    assert frame["depth_um"].tolist() == pytest.approx([0.61])
+
+
+def test_import_wpd_refuses_out_of_range_rows_with_line_numbers(data_dir, tmp_path):
+    # depth in nm read as um, and a fluence far outside 9-46.5 J/cm2
+    export = write_export(tmp_path / "wpd.csv", "X,Y\n12.9,0.61\n13.0,610\n400,0.7\n")
+    card = datasets.load_card(data_dir / "colina2011_1064nm_35ns.yaml")
+    before = card.points_path.read_text()
+    with pytest.raises(DatasetError) as err:
+        datasets.import_wpd(export, card)
+    assert err.value.errors[0].startswith(f"{export}:3: depth 610 um")
+    assert err.value.errors[1].startswith(f"{export}:4: fluence 400 J/cm2")
+    assert card.points_path.read_text() == before                      # nothing written
+    assert datasets.load_card(card.path).points_status == "awaiting digitisation"
+
+
+@pytest.mark.parametrize("line, problem", [
+    ("12.9;0.6;1", "expected 2 columns"),
+    ("12.9,0.6,1", "expected 2 columns"),
+    ("12.9,abc", "not a pair of numbers"),
+    ("12.9,nan", "non-finite"),
+])
+def test_import_wpd_refuses_malformed_rows(data_dir, tmp_path, line, problem):
+    export = write_export(tmp_path / "wpd.csv", f"x,y\n10,0.5\n{line}\n")
+    card = datasets.load_card(data_dir / "colina2011_1064nm_35ns.yaml")
+    with pytest.raises(DatasetError, match=f"wpd.csv:3: {problem}"):
+        datasets.import_wpd(export, card)
+
+
+def test_import_wpd_needs_replace_to_overwrite(data_dir, tmp_path):
+    card = datasets.load_card(data_dir / "colina2011_1064nm_35ns.yaml")
+    datasets.import_wpd(write_export(tmp_path / "a.csv", "10,0.5\n"), card)
+    card = datasets.load_card(card.path)
+    with pytest.raises(DatasetError, match="--replace"):
+        datasets.import_wpd(write_export(tmp_path / "b.csv", "11,0.6\n"), card)
+    datasets.import_wpd(tmp_path / "b.csv", card, replace=True)
+    assert datasets.load_points(card.points_path)["fluence_J_cm2"].tolist() == [11.0]
+
+
+def test_import_wpd_empty_export(data_dir, tmp_path):
+    card = datasets.load_card(data_dir / "colina2011_1064nm_35ns.yaml")
+    with pytest.raises(DatasetError, match="no data rows"):
+        datasets.import_wpd(write_export(tmp_path / "e.csv", "X,Y\n"), card)
+
+
+# --------------------------------------------------------------------------
+# command line
+# --------------------------------------------------------------------------
+
+
+def test_cli_data_check(capsys):
+    assert cli.main(["data", "check", "--data-dir", str(DATA)]) == 0
+    out = capsys.readouterr().out
+    assert "5 dataset(s) OK" in out and "awaiting digitisation" in out
+
+
+def test_cli_data_check_reports_problems(data_dir, capsys):
+    (data_dir / "colina2011_532nm_10ns.csv").unlink()
+    assert cli.main(["data", "check", "--data-dir", str(data_dir)]) == cli.EXIT_BAD_INPUT
+    assert "no such points file" in capsys.readouterr().err
+
+
+def test_cli_import_wpd(data_dir, tmp_path, capsys):
+    export = write_export(tmp_path / "wpd.csv", "X,Y\n10,0.5\n20,0.9\n")
+    args = ["data", "import-wpd", str(export), "--dataset", "colina2011_532nm_10ns",
+            "--data-dir", str(data_dir)]
+    assert cli.main(args + ["--dry-run"]) == 0
+    assert "nothing written" in capsys.readouterr().out
+    assert datasets.load_points(data_dir / "colina2011_532nm_10ns.csv").empty
+    assert cli.main(args) == 0
+    assert "points: digitised" in capsys.readouterr().out
+    assert len(datasets.load_points(data_dir / "colina2011_532nm_10ns.csv")) == 2
+
+
+def test_cli_import_wpd_errors(data_dir, tmp_path, capsys):
+    export = write_export(tmp_path / "wpd.csv", "10,0.5\n10,x\n")
+    assert cli.main(["data", "import-wpd", str(export), "--dataset", "nope",
+                     "--data-dir", str(data_dir)]) == cli.EXIT_BAD_INPUT
+    assert "no card" in capsys.readouterr().err
+    assert cli.main(["data", "import-wpd", str(export), "--dataset", "colina2011_532nm_10ns",
+                     "--data-dir", str(data_dir)]) == cli.EXIT_BAD_INPUT
+    assert "wpd.csv:2: not a pair of numbers" in capsys.readouterr().err
+
+
+def test_points_round_trip(tmp_path):
+    frame = pd.DataFrame({"fluence_J_cm2": [1.5], "depth_um": [0.25], "depth_err_um": [float("nan")],
+                          "note": ["a, quoted note"]})
+    path = tmp_path / "p.csv"
+    datasets.write_points(frame, path)
+    back = datasets.load_points(path)
+    assert back["note"][0] == "a, quoted note" and back["depth_um"][0] == 0.25

@@ -1,0 +1,230 @@
+"""The study expansion (sphablate.study) and the Snakemake workflow.
+
+The end-to-end test copies the workflow to a temporary directory, adds a
+clearly labelled SYNTHETIC dataset (tests/data/synthetic/) as one card plus one
+CSV, runs Snakemake up to depths.nc and metrics.csv on cheap 1D scenes and
+checks the metrics against values computed by hand from the synthetic points.
+"""
+
+import copy
+import math
+import os
+import re
+import shutil
+import subprocess
+from pathlib import Path
+
+import pandas as pd
+import pytest
+import xarray as xr
+import yaml
+
+from sphablate import datasets
+from sphablate.study import (EVOLUTION, StudyError, condition_id, fluence_grid, fluence_tag,
+                             make_plan, parse_fluence_tag)
+
+REPO = Path(__file__).resolve().parents[1]
+SYNTHETIC = REPO / "tests" / "data" / "synthetic"
+SYNTHETIC_ID = "synthetic_test_515nm_10ns"
+
+
+def paper_config():
+    return yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+
+
+def quick_config():
+    return yaml.safe_load((REPO / "config" / "quick.yaml").read_text())
+
+
+# --------------------------------------------------------------------------
+# names and grids
+# --------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("fluence, tag", [(12.9, "F12p900"), (0.5, "F0p500"), (46.5, "F46p500"),
+                                          (14.3571428, "F14p357")])
+def test_fluence_tag(fluence, tag):
+    assert fluence_tag(fluence) == tag
+    assert parse_fluence_tag(tag) == round(fluence, 3)
+
+
+@pytest.mark.parametrize("bad", ["F12.9", "12p900", "F12p9", "F-1p000"])
+def test_bad_fluence_tag(bad):
+    with pytest.raises(StudyError):
+        parse_fluence_tag(bad)
+
+
+def test_fluence_grid_adds_measured_fluences():
+    card = datasets.load_card(REPO / "data/experimental/colina2011_1064nm_35ns.yaml")
+    assert fluence_grid(card, 3) == [9.0, 27.75, 46.5]
+    assert fluence_grid(card, 3, [12.9, 17.4, 27.75]) == [9.0, 12.9, 17.4, 27.75, 46.5]
+    assert fluence_grid(card, 3, [12.9], include_measured=False) == [9.0, 27.75, 46.5]
+    assert fluence_grid(card, 1) == [27.75]
+    assert len(fluence_grid(card, 8)) == 8
+
+
+def test_condition_names():
+    cards = datasets.load_cards(REPO / "data/experimental")
+    assert condition_id(cards["lutey2013_1064nm_0p5ns"]) == "1064nm_0p5ns"
+    assert condition_id(cards["lutey2013_515nm_10ns_single"]) == \
+        condition_id(cards["lutey2013_515nm_10ns_multi"]) == "515nm_10ns"
+    assert condition_id(cards["colina2011_532nm_10ns"], {"laser": {"x": 1}}) == \
+        "532nm_10ns_colina2011_532nm_10ns"
+
+
+# --------------------------------------------------------------------------
+# the plan
+# --------------------------------------------------------------------------
+
+
+def test_paper_plan():
+    plan = make_plan(paper_config(), REPO)
+    assert plan.study == "paper"
+    assert sorted(plan.cards) == sorted(p.stem for p in datasets.card_paths(REPO / "data/experimental"))
+    # 8 fluences each; Lutey 515 nm single and multi share their runs; no_evaporation only for 35 ns
+    assert len(plan.entries) == 6 * 8
+    assert len(plan.runs) == 5 * 8 + 1
+    variants = {(d, v) for d, v in plan.pairs}
+    assert ("colina2011_1064nm_35ns", "no_evaporation") in variants
+    assert sum(v == "no_evaporation" for _, v in variants) == 1
+    for run in plan.runs.values():
+        domain = run.scene["domain"]
+        assert (domain["dimension"], domain["size_um"], domain["spacing_um"]) == (3, [4.8, 4.8, 10.4], 0.2)
+    scene = plan.runs[("1064nm_35ns", "no_evaporation", "F46p500")].scene
+    assert scene["physics"]["evaporation"] is False
+    assert (scene["laser"]["wavelength_nm"], scene["laser"]["pulse_duration_ns"],
+            scene["laser"]["fluence_J_cm2"]) == (1064, 35, 46.5)
+    evo = plan.evolution
+    assert (evo.variant, evo.tag) == (EVOLUTION, "F7p500")
+    assert evo.scene["output"]["snapshot_times_ns"] == [4, 5, 6, 8, 10]
+    assert evo.scene["output"]["probe_depths_um"][-1] == 0.8
+    assert [f["name"] for f in plan.depth_figures] == ["fig07", "fig08", "fig09", "fig10"]
+
+
+def test_quick_plan_is_small():
+    plan = make_plan(quick_config(), REPO)
+    assert len(plan.runs) <= 20
+    assert all(r.dimension == 1 for r in plan.runs.values() if r.variant != EVOLUTION)
+    assert plan.evolution.scene["domain"]["size_um"] == [2.4, 2.4, 4.0]
+
+
+def test_solid_reflectivity_override_gets_its_own_condition(tmp_path):
+    data = tmp_path / "data"
+    shutil.copytree(REPO / "data/experimental", data)
+    card = data / "lutey2013_515nm_10ns_multi.yaml"
+    card.write_text(card.read_text().replace("solid_reflectivity: null", "solid_reflectivity: 0.8"))
+    config = paper_config()
+    config["datasets_dir"] = str(data)
+    plan = make_plan(config, "/")
+    keys = {e["run"][0] for e in plan.entries if e["dataset"] == "lutey2013_515nm_10ns_multi"}
+    assert keys == {"515nm_10ns_R0p800"}
+    run = next(r for r in plan.runs.values() if r.condition == "515nm_10ns_R0p800")
+    assert run.scene["laser"]["solid_reflectivity"] == 0.8
+
+
+@pytest.mark.parametrize("change, message", [
+    (lambda c: c["datasets"]["options"].update({"nope": {}}), "no card for nope"),
+    (lambda c: c["datasets"].update({"select": ["nope"]}), "no card for nope"),
+    (lambda c: c["datasets"]["options"]["colina2011_1064nm_35ns"].update({"variants": ["x"]}),
+     "unknown variant 'x'"),
+    (lambda c: c["resolution"]["domain"].update({"spacing_um": 0.7}), "invalid scene"),
+    (lambda c: c["variants"].update({EVOLUTION: {}}), "reserved"),
+    (lambda c: c["depth_figures"][0]["datasets"].append("nope"), "not in the study"),
+])
+def test_plan_errors(change, message):
+    config = copy.deepcopy(paper_config())
+    change(config)
+    with pytest.raises(StudyError, match=message):
+        make_plan(config, REPO)
+
+
+# --------------------------------------------------------------------------
+# Snakemake
+# --------------------------------------------------------------------------
+
+
+def snakemake(*args, cwd=REPO, timeout=900):
+    return subprocess.run(["snakemake", *args], cwd=cwd, capture_output=True, text=True, timeout=timeout)
+
+
+def job_counts(text):
+    """{rule: count} from Snakemake's job stats table."""
+    counts = {}
+    for line in text.splitlines():
+        match = re.match(r"^(\w+)\s+(\d+)$", line.strip())
+        if match:
+            counts[match.group(1)] = int(match.group(2))
+    return counts
+
+
+def test_dry_run_of_the_paper_study_lists_every_job(tmp_path):
+    # a copy, so that results present in the repository do not shorten the list
+    work = copy_workflow(tmp_path)
+    out = snakemake("-n", "--cores", "2", cwd=work)
+    assert out.returncode == 0, out.stderr + out.stdout
+    counts = job_counts(out.stdout)
+    assert counts["simulate"] == 41 and counts["scene"] == 41
+    assert counts["depth_figure"] == 4 and counts["optics_figure"] == 2 and counts["evolution_figure"] == 2
+    assert counts["depths"] == counts["metrics"] == counts["optics"] == counts["all"] == 1
+
+
+def copy_workflow(tmp_path):
+    work = tmp_path / "work"
+    work.mkdir()
+    for name in ("Snakefile", "workflow", "config", "data"):
+        source = REPO / name
+        (shutil.copytree if source.is_dir() else shutil.copy)(source, work / name)
+    return work
+
+
+def test_dry_run_picks_up_a_new_card(tmp_path):
+    work = copy_workflow(tmp_path)
+    for path in SYNTHETIC.iterdir():
+        shutil.copy(path, work / "data" / "experimental" / path.name)
+    out = snakemake("-n", "--cores", "2", cwd=work)
+    assert out.returncode == 0, out.stderr + out.stdout
+    # the synthetic card (515 nm, 10 ns, 6-9 J/cm2) joins the 515nm_10ns condition with
+    # 8 fluences of its own (its measured 6 and 9 J/cm2 are the ends of its grid)
+    assert job_counts(out.stdout)["simulate"] == 41 + 8
+
+
+@pytest.mark.slow
+def test_synthetic_dataset_reaches_depths_and_metrics(tmp_path):
+    work = copy_workflow(tmp_path)
+    for path in SYNTHETIC.iterdir():          # one card plus one CSV, no code change
+        shutil.copy(path, work / "data" / "experimental" / path.name)
+    config = quick_config()
+    config.update(study="synthetic", fluence_points=2, numba_cache_dir=str(REPO / ".numba_cache"))
+    config["datasets"] = {"select": [SYNTHETIC_ID]}
+    config["resolution"] = {"domain": {"dimension": 1, "size_um": [4.0], "spacing_um": 0.2}}
+    config["depth_figures"] = [{"name": "fig99", "datasets": [SYNTHETIC_ID], "title": "synthetic"}]
+    (work / "config" / "synthetic.yaml").write_text(yaml.safe_dump(config))
+    targets = ["results/synthetic/depths.nc", "results/synthetic/metrics.csv"]
+    out = snakemake("--cores", "2", "--configfile", "config/synthetic.yaml", *targets, cwd=work)
+    assert out.returncode == 0, out.stderr[-3000:]
+
+    depths = xr.load_dataset(work / targets[0])
+    assert list(depths["dataset"].values) == [SYNTHETIC_ID]
+    assert str(depths["points_status"].sel(dataset=SYNTHETIC_ID).values) == "synthetic"
+    assert depths["measured_depth"].sel(dataset=SYNTHETIC_ID).values.tolist() == [0.05, 0.30]
+    sim = depths["ablation_depth"].sel(dataset=SYNTHETIC_ID, variant="full")
+    assert sim["fluence"].values.tolist() == [6.0, 9.0]
+    # the cube holds exactly what the run files say (m -> um)
+    for fluence, tag in ((6.0, "F6p000"), (9.0, "F9p000")):
+        with xr.open_dataset(work / f"results/synthetic/runs/515nm_10ns/full/{tag}.nc") as run:
+            assert float(sim.sel(fluence=fluence)) == pytest.approx(float(run["ablation_depth"]) * 1e6)
+
+    # metrics by hand from the synthetic points (0.05 um at 6 J/cm2, 0.30 um at 9 J/cm2)
+    s6, s9 = float(sim.sel(fluence=6.0)), float(sim.sel(fluence=9.0))
+    e6, e9 = s6 - 0.05, s9 - 0.30
+    row = pd.read_csv(work / targets[1]).set_index(["dataset", "variant"]).loc[(SYNTHETIC_ID, "full")]
+    assert row["n_points"] == 2
+    assert float(row["rmse_um"]) == pytest.approx(math.sqrt((e6**2 + e9**2) / 2), rel=1e-5)
+    assert float(row["mae_um"]) == pytest.approx((abs(e6) + abs(e9)) / 2, rel=1e-5)
+    assert float(row["mean_bias_um"]) == pytest.approx((e6 + e9) / 2, rel=1e-5, abs=1e-9)
+    assert float(row["mape_percent"]) == pytest.approx(50 * (abs(e6) / 0.05 + abs(e9) / 0.30), rel=1e-5)
+    assert float(row["max_abs_error_um"]) == pytest.approx(max(abs(e6), abs(e9)), rel=1e-5)
+
+    # re-running is a no-op
+    again = snakemake("--cores", "2", "--configfile", "config/synthetic.yaml", *targets, "-n", cwd=work)
+    assert again.returncode == 0 and "Nothing to be done" in again.stdout + again.stderr
