@@ -44,14 +44,14 @@ def energy_audit(run):
     return terms, (left - right) / scale
 
 
-def _count_pairs(lattice):
+def count_neighbour_pairs(lattice):
     """Unique neighbour pairs of the initial lattice within the kernel support."""
     nx, ny, nz = lattice.shape
     offsets = lattice.stencil[0]
     n = 0
     for ox, oy, oz in offsets:
         n += max(nx - abs(ox), 0) * max(ny - abs(oy), 0) * max(nz - abs(oz), 0)
-    return n // 2
+    return int(n // 2)
 
 
 def build_dataset(run, hist_t, history, probes, snap_t, snapshots, provenance):
@@ -101,7 +101,7 @@ def build_dataset(run, hist_t, history, probes, snap_t, snapshots, provenance):
         "critical_temperature_K": run.material.critical_temperature,
         "solid_reflectivity": run.solid_reflectivity,
         "n_particles": lat.n_particles,
-        "n_neighbour_pairs": _count_pairs(lat),
+        "n_neighbour_pairs": count_neighbour_pairs(lat),
         "n_steps": run.n_steps,
         "h_over_dx": lat.h_over_dx,
         "laplacian_moment": lat.laplacian_moment,
