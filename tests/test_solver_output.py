@@ -55,6 +55,7 @@ def test_snapshots_show_ejected_particles_flying_off():
     z0 = ds.isel(snapshot_time=0)["z"].values
     never_moved = (ds.isel(snapshot_time=0)["state"].values != EJECTED) & ejected
     assert np.all(last["z"].values[never_moved] > z0[never_moved])  # in flight, moving up
-    assert np.all(last["mass_fraction"].values[ejected] == 1.0)
+    mass = last["mass_fraction"].values[ejected]
+    assert np.all((mass > 0.9) & (mass <= 1.0))  # ejected whole, less what evaporated before
     first = ds.isel(snapshot_time=0)
     assert (first["state"].values == EJECTED).sum() <= ejected.sum()
