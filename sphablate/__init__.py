@@ -1,8 +1,29 @@
-"""sphablate: an SPH model of nanosecond pulsed laser ablation of aluminium (Zhong et al. 2024)."""
+"""sphablate: an SPH model of nanosecond pulsed laser ablation of aluminium (Zhong et al. 2024).
+
+>>> from sphablate import Scene, simulate
+>>> ds = simulate(Scene.from_yaml("scene.yaml"))      # an xarray.Dataset
+"""
 
 from importlib.metadata import PackageNotFoundError, version
+
+from ._cache import configure_numba_cache
 
 try:
     __version__ = version("sphablate")
 except PackageNotFoundError:  # running from a source tree that is not installed
     __version__ = "0.0.0+unknown"
+
+NUMBA_CACHE_DIR = configure_numba_cache()
+
+
+def __getattr__(name):
+    """Lazy top-level API: ``Scene`` and ``simulate`` without importing the solver at package import."""
+    if name == "Scene":
+        from .scene import Scene
+
+        return Scene
+    if name == "simulate":
+        from .solver import simulate
+
+        return simulate
+    raise AttributeError(f"module 'sphablate' has no attribute {name!r}")

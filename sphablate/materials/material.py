@@ -28,25 +28,57 @@ KernelParams = namedtuple(
 )
 
 
+#: the scalar kernels the Material evaluates over arrays, by position in _evaluate's branches
+_REAL_KERNELS = ("density", "heat_capacity", "effective_heat_capacity", "conductivity", "enthalpy", "temperature",
+                 "electrical_resistivity", "vapour_pressure", "evaporation_flux", "ejection_velocity", "heat_loss_flux")
+
+
 @njit(cache=True)
-def _map_T(kernel, T, p):
-    out = np.empty(T.size)
-    for i in range(T.size):
-        out[i] = kernel(T[i], p)
+def _evaluate(which, x, p):
+    """One real-valued kernel (selected by its index in _REAL_KERNELS) over a 1-D array.
+
+    A single compiled function with a branch per kernel: numba caches it once,
+    whereas kernels passed as first-class arguments are recompiled in every process.
+    """
+    out = np.empty(x.size)
+    for i in range(x.size):
+        v = x[i]
+        if which == 0:
+            out[i] = thermo.density(v, p)
+        elif which == 1:
+            out[i] = thermo.heat_capacity(v, p)
+        elif which == 2:
+            out[i] = thermo.effective_heat_capacity(v, p)
+        elif which == 3:
+            out[i] = thermo.conductivity(v, p)
+        elif which == 4:
+            out[i] = thermo.enthalpy(v, p)
+        elif which == 5:
+            out[i] = thermo.temperature(v, p)
+        elif which == 6:
+            out[i] = thermo.electrical_resistivity(v, p)
+        elif which == 7:
+            out[i] = removal.vapour_pressure(v, p)
+        elif which == 8:
+            out[i] = removal.evaporation_flux(v, p)
+        elif which == 9:
+            out[i] = removal.ejection_velocity(v, p)
+        else:
+            out[i] = losses.heat_loss_flux(v, p)
     return out
 
 
 @njit(cache=True)
-def _map_T_wavelength(kernel, T, wavelength, p):
+def _refractive_indices(T, wavelength, p):
     out = np.empty(T.size, dtype=np.complex128)
     for i in range(T.size):
-        out[i] = kernel(T[i], wavelength[i], p)
+        out[i] = optics.refractive_index(T[i], wavelength[i], p)
     return out
 
 
-def _apply(kernel, T, p):
-    T = np.asarray(T, dtype=float)
-    return _map_T(kernel, np.ascontiguousarray(T).ravel(), p).reshape(T.shape)[()]
+def _apply(name, x, p):
+    x = np.asarray(x, dtype=float)
+    return _evaluate(_REAL_KERNELS.index(name), np.ascontiguousarray(x).ravel(), p).reshape(x.shape)[()]
 
 
 class Material:
@@ -209,31 +241,31 @@ class Material:
     # ------------------------------------------------------------------ thermophysics
     def density(self, T):
         """Mass density rho(T) [kg/m3]."""
-        return _apply(thermo.density, T, self.params)
+        return _apply("density", T, self.params)
 
     def heat_capacity(self, T):
         """Sensible specific heat capacity c_p(T) [J/(kg K)]."""
-        return _apply(thermo.heat_capacity, T, self.params)
+        return _apply("heat_capacity", T, self.params)
 
     def effective_heat_capacity(self, T):
         """dh/dT [J/(kg K)]: c_p plus L_f / w inside the melting range."""
-        return _apply(thermo.effective_heat_capacity, T, self.params)
+        return _apply("effective_heat_capacity", T, self.params)
 
     def conductivity(self, T):
         """Thermal conductivity k(T) [W/(m K)], with the 2000 W/(m K) switch above 0.8 T_c if on."""
-        return _apply(thermo.conductivity, T, self.params)
+        return _apply("conductivity", T, self.params)
 
     def enthalpy(self, T):
         """Specific enthalpy h(T) [J/kg] relative to 300 K, latent heat of fusion included."""
-        return _apply(thermo.enthalpy, T, self.params)
+        return _apply("enthalpy", T, self.params)
 
     def temperature(self, h):
         """Temperature T(h) [K], the inverse of :meth:`enthalpy`."""
-        return _apply(thermo.temperature, h, self.params)
+        return _apply("temperature", h, self.params)
 
     def electrical_conductivity(self, T):
         """Electrical conductivity sigma(T) = 1 / rho_e(T) [S/m]."""
-        return 1.0 / _apply(thermo.electrical_resistivity, T, self.params)
+        return 1.0 / _apply("electrical_resistivity", T, self.params)
 
     # ------------------------------------------------------------------ optics
     def _wavelengths(self, T, wavelength):
@@ -248,8 +280,8 @@ class Material:
 
     def _index(self, T, wavelength):
         T, wl = self._wavelengths(T, wavelength)
-        n = _map_T_wavelength(optics.refractive_index, np.ascontiguousarray(T).ravel(),
-                              np.ascontiguousarray(wl).ravel(), self.params)
+        n = _refractive_indices(np.ascontiguousarray(T).ravel(),
+                                np.ascontiguousarray(wl).ravel(), self.params)
         return n.reshape(T.shape), wl
 
     def refractive_index(self, T, wavelength):
@@ -287,19 +319,19 @@ class Material:
     # ------------------------------------------------------------------ removal and losses
     def vapour_pressure(self, T):
         """Saturated vapour pressure P_v(T) [Pa] (Eq. 16) with the selected constants."""
-        return _apply(removal.vapour_pressure, T, self.params)
+        return _apply("vapour_pressure", T, self.params)
 
     def evaporation_flux(self, T):
         """Hertz-Knudsen mass flux [kg/(m2 s)] (Eq. 15, beta = 0.82)."""
-        return _apply(removal.evaporation_flux, T, self.params)
+        return _apply("evaporation_flux", T, self.params)
 
     def ejection_velocity(self, T):
         """Phase-explosion ejection velocity [m/s] (Eq. 14)."""
-        return _apply(removal.ejection_velocity, T, self.params)
+        return _apply("ejection_velocity", T, self.params)
 
     def heat_loss_flux(self, T):
         """Convective plus radiative loss [W/m2] (Eq. 9)."""
-        return _apply(losses.heat_loss_flux, T, self.params)
+        return _apply("heat_loss_flux", T, self.params)
 
     @property
     def phase_explosion_temperature(self):
