@@ -25,7 +25,6 @@ import numpy as np
 
 from sphablate.scene import Scene
 from sphablate.solver import Run, simulate
-from sphablate.solver.output import count_neighbour_pairs
 from sphablate.solver.step import conduction, update_properties
 
 
@@ -43,8 +42,8 @@ def sweep_figures(run, repeats):
     """Median ms of one full-lattice conduction sweep and property update, and pair updates/s."""
     nz = run.lattice.shape[2]
     T, k, V, cp, power, cond, sink = run.work
-    pairs = count_neighbour_pairs(run.lattice)
-    t_cond = _median_time(lambda: conduction(run.offsets, run.G, run.state, T, k, V, run.is_boundary, run.cfg, nz,
+    pairs = run.lattice.n_neighbour_pairs
+    t_cond = _median_time(lambda: conduction(run.offsets, run.G, run.xmap, run.ymap, run.state, T, k, V, run.is_boundary, run.cfg, nz,
                                              power, cond, sink), repeats)
     t_prop = _median_time(lambda: update_properties(run.h, run.state, run.mfrac, run.material.params, run.cfg, nz,
                                                     T, k, V, cp), repeats)

@@ -24,7 +24,8 @@ import xarray as xr  # noqa: E402
 __all__ = ["depth_figure", "locate", "optics_figure", "save", "snapshot_figure", "temperature_history_figure"]
 
 NO_POINTS_NOTE = "no measured points (awaiting digitisation)"
-_WAVELENGTH_COLOURS = {515: "tab:green", 532: "tab:olive", 1064: "tab:red"}
+_WAVELENGTH_COLOURS = {515: "tab:green", 532: "tab:blue", 1064: "tab:red"}
+_WAVELENGTH_STYLES = {515: "-", 532: "--", 1064: "-"}
 _STYLE = {"axes.grid": True, "grid.alpha": 0.3, "font.size": 10, "axes.titlesize": 11,
           "legend.fontsize": 8.5, "figure.dpi": 110}
 #: marker of the measured points by pulse mode (as in Zhong et al. 2024, Fig. 7)
@@ -88,6 +89,7 @@ def optics_figure(optics: xr.Dataset, quantity: str = "reflectivity"):
             nm = int(round(float(wl) * 1e9))
             series = optics[quantity].sel(wavelength=wl)
             ax.plot(optics["temperature"], series, color=_WAVELENGTH_COLOURS.get(nm), lw=1.6,
+                    ls=_WAVELENGTH_STYLES.get(nm, "-"),
                     label=f"{nm} nm")
         _temperature_marks(ax, optics.attrs)
         ax.set_xlabel("Temperature (K)")
@@ -151,7 +153,7 @@ def temperature_history_figure(run: xr.Dataset):
         ax2.grid(False)
         ax.set_zorder(ax2.get_zorder() + 1)
         ax.patch.set_visible(False)
-        ax.legend(title="initial depth", loc="upper right", bbox_to_anchor=(1.0, 0.86), ncol=2)
+        ax.legend(title="initial depth", loc="upper left", bbox_to_anchor=(0.0, 0.84))
         ax.set_title("Fig. 5: temperature on the beam axis\n" + _laser_label(run))
         fig.text(0.01, -0.02, "A probe follows a fixed particle layer; once the layer is removed "
                  "its line shows the last temperature it had in the target.",
@@ -309,11 +311,13 @@ def depth_figure(depths: xr.Dataset, datasets: list[str], title: str = "", figur
         heading = f"Fig. {int(figure_name[3:5])}: " if figure_name[:3] == "fig" and figure_name[3:5].isdigit() else ""
         ax.set_title(heading + (title or ", ".join(datasets)), fontsize=10.5)
         ax.legend(loc="upper left", frameon=True)
+        footer = -0.02
         if notes:
-            ax.text(0.98, 0.03, "\n".join(notes), transform=ax.transAxes, ha="right", va="bottom",
-                    fontsize=8.5, color="darkred",
-                    bbox=dict(boxstyle="round,pad=0.4", fc="#fff4f0", ec="darkred", lw=0.8))
+            # below the axes, so the note never hides a simulated point
+            fig.text(0.5, -0.02, "\n".join(notes), ha="center", va="top", fontsize=9, color="darkred",
+                     bbox=dict(boxstyle="round,pad=0.4", fc="#fff4f0", ec="darkred", lw=0.8))
+            footer = -0.07 - 0.035 * len(notes)
         study = depths.attrs.get("study", "")
-        fig.text(0.01, -0.02, f"study: {study}; resolution: {depths.attrs.get('resolution', '')}",
+        fig.text(0.01, footer, f"study: {study}; resolution: {depths.attrs.get('resolution', '')}",
                  fontsize=7.5, color="0.35", ha="left", va="top")
     return fig

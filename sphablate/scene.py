@@ -228,7 +228,8 @@ SPEC: dict[str, Any] = {
             _Number(0, 1, high_open=True, nullable=True)),
     },
     "domain": {
-        "dimension": Param(3, "1 (column), 2 (x-z slab) or 3", _Choice(1, 2, 3)),
+        "dimension": Param(3, "1 (column), 2 (x-z slab), 3, or auto (3D box; the solver may use a 1D "
+                                 "column where the sides cannot reach the axis)", _Choice(1, 2, 3, "auto")),
         "size_um": Param(
             [4.8, 4.8, 10.4], "whole box incl. boundary layers: 1D [depth], 2D [x, depth], "
             "3D [x, y, depth]", _NumberList(_Number(0, low_open=True, unit="um"), min_length=1)),
@@ -264,6 +265,8 @@ SPEC: dict[str, Any] = {
                              _Number(0, low_open=True, unit="ns", nullable=True)),
         "surface_detection": Param("voxel", "free-surface particle detection",
                                    _Choice("voxel", "divergence")),
+        "reduce": Param(True, "simulate the smallest equivalent model (mirror symmetry, untouched depth, "
+                              "1D for dimension auto); false: the box as given", _Bool()),
     },
     "output": {
         "probe_depths_um": Param([0.0, 0.2, 0.4, 0.6, 0.8],
@@ -377,10 +380,12 @@ def _spacings_per_side(domain: dict) -> list[float]:
 def _check_domain(data: dict) -> list[str]:
     domain = data["domain"]
     size, spacing, layers = domain["size_um"], domain["spacing_um"], domain["boundary_layers"]
-    axes = {1: "[depth]", 2: "[x, depth]", 3: "[x, y, depth]"}[domain["dimension"]]
-    if len(size) != domain["dimension"]:
+    dimension = 3 if domain["dimension"] == "auto" else domain["dimension"]
+    axes = {1: "[depth]", 2: "[x, depth]", 3: "[x, y, depth]"}[dimension]
+    if len(size) != dimension:
         return [_error("domain.size_um", size,
-                       f"a {domain['dimension']}D scene takes size_um: {axes}")]
+                       f"a {domain['dimension']}{'' if domain['dimension'] == 'auto' else 'D'} scene "
+                       f"takes size_um: {axes}")]
     if spacing > min(size):
         return [_error("domain.spacing_um", spacing,
                        f"must not exceed the smallest box side ({min(size):g} um)")]

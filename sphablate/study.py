@@ -167,7 +167,7 @@ class Run:
     variant: str
     fluence: float
     scene: dict = field(repr=False, hash=False, compare=False)
-    dimension: int = 3
+    dimension: int | str = 3  # 1, 2, 3 or 'auto'
 
     @property
     def tag(self) -> str:

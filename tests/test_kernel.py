@@ -63,7 +63,8 @@ def test_laplacian_of_quadratic_is_exact_up_to_lattice_moment(dimension):
     cfg = StepConfig(*n, dimension, 0, *([0.0] * 4), *([False] * 6), *([0.0] * 8))
     power, cond, sink = np.zeros(N), np.zeros(N), np.zeros(N)
     off, G, _ = lat.stencil
-    conduction(off, G, state, T, k, V, np.zeros(N), cfg, n[2], power, cond, sink)
+    conduction(off, G, lat.neighbour_map(0), lat.neighbour_map(1), state, T, k, V, np.zeros(N), cfg, n[2],
+               power, cond, sink)
     reach = int(np.ceil(2 * 1.5))
     interior = np.ones(N, bool)
     for axis, size in enumerate(n):

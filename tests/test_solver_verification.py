@@ -27,7 +27,8 @@ def test_pulse_delivers_the_fluence_and_its_peak():
 def test_conduction_conserves_enthalpy_to_round_off(make_scene, pure_conduction, dimension, size):
     """No sources, insulated box, random initial field: sum m h is constant over 300 steps."""
     scene = make_scene(domain={"dimension": dimension, "size_um": size, "boundary_layers": 0},
-                       laser={"fluence_J_cm2": 0.0}, physics={**pure_conduction, "temperature_dependent_properties": True})
+                       laser={"fluence_J_cm2": 0.0}, physics={**pure_conduction, "temperature_dependent_properties": True},
+                       numerics={"reduce": False})
     run = Run(scene)
     rng = np.random.default_rng(1)
     run.h[:] = rng.uniform(0.0, run.material.enthalpy(900.0), run.h.size)
@@ -108,7 +109,7 @@ def _small_3d(make_scene, **extra):
 
 
 def test_3d_is_mirror_symmetric_in_x_and_y(make_scene):
-    run = Run(_small_3d(make_scene))
+    run = Run(_small_3d(make_scene, numerics={"reduce": False}))
     run.advance_to(2e-9)
     nx, ny, nz = run.lattice.shape
     T = run.T.reshape(nx, ny, nz)

@@ -89,7 +89,7 @@ def test_paper_plan():
     assert sum(v == "no_evaporation" for _, v in variants) == 1
     for run in plan.runs.values():
         domain = run.scene["domain"]
-        assert (domain["dimension"], domain["size_um"], domain["spacing_um"]) == (3, [4.8, 4.8, 10.4], 0.2)
+        assert (domain["dimension"], domain["size_um"], domain["spacing_um"]) == ("auto", [4.8, 4.8, 10.4], 0.2)  # the box, reduced by the solver
     scene = plan.runs[("1064nm_35ns", "no_evaporation", "F46p500")].scene
     assert scene["physics"]["evaporation"] is False
     assert (scene["laser"]["wavelength_nm"], scene["laser"]["pulse_duration_ns"],
@@ -200,7 +200,8 @@ def test_synthetic_dataset_reaches_depths_and_metrics(tmp_path):
     config["depth_figures"] = [{"name": "fig99", "datasets": [SYNTHETIC_ID], "title": "synthetic"}]
     (work / "config" / "synthetic.yaml").write_text(yaml.safe_dump(config))
     targets = ["results/synthetic/depths.nc", "results/synthetic/metrics.csv"]
-    out = snakemake("--cores", "2", "--configfile", "config/synthetic.yaml", *targets, cwd=work)
+    # (targets first: --configfile takes several values)
+    out = snakemake(*targets, "--cores", "2", "--configfile", "config/synthetic.yaml", cwd=work)
     assert out.returncode == 0, out.stderr[-3000:]
 
     depths = xr.load_dataset(work / targets[0])
@@ -226,5 +227,5 @@ def test_synthetic_dataset_reaches_depths_and_metrics(tmp_path):
     assert float(row["max_abs_error_um"]) == pytest.approx(max(abs(e6), abs(e9)), rel=1e-5)
 
     # re-running is a no-op
-    again = snakemake("--cores", "2", "--configfile", "config/synthetic.yaml", *targets, "-n", cwd=work)
+    again = snakemake(*targets, "-n", "--cores", "2", "--configfile", "config/synthetic.yaml", cwd=work)
     assert again.returncode == 0 and "Nothing to be done" in again.stdout + again.stderr

@@ -20,22 +20,36 @@ ACTIVE, BOUNDARY, EJECTED, EVAPORATED = 0, 1, 2, 3
 
 @dataclass(frozen=True)
 class Lattice:
-    """Geometry of a particle lattice.
+    """Geometry of a particle lattice, whole or cut to a half/quarter by mirror planes.
 
     Parameters
     ----------
-    shape : (nx, ny, nz) particle counts (1 on unused axes: 1D (1, 1, nz), 2D (nx, 1, nz)).
+    full_shape : (nx, ny, nz) particle counts of the whole box (1 on unused axes:
+        1D (1, 1, nz), 2D (nx, 1, nz)).
     spacing : dx [m].
     dimension : 1, 2 or 3.
     boundary_layers : thermal sink layers on the sides and the bottom.
     h_over_dx : smoothing length ratio h / dx.
+    mirror : (x, y) flags: simulate only x >= 0 (y >= 0), a neighbour across the plane
+        being the mirror image of a simulated particle (exact for a scene symmetric in x, y).
     """
 
-    shape: tuple
+    full_shape: tuple
     spacing: float
     dimension: int
     boundary_layers: int
     h_over_dx: float
+    mirror: tuple = (False, False)
+
+    @property
+    def origin(self):
+        """Full-box index of the first simulated particle on each axis."""
+        return tuple(n // 2 if m else 0 for n, m in zip(self.full_shape[:2], self.mirror)) + (0,)
+
+    @property
+    def shape(self):
+        """(nx, ny, nz) of the simulated particles."""
+        return tuple(n - o for n, o in zip(self.full_shape, self.origin))
 
     @property
     def n_particles(self):
@@ -57,13 +71,13 @@ class Lattice:
 
     @cached_property
     def indices(self):
-        """(ix, iy, iz) integer arrays of every particle, flattened order."""
-        return tuple(a.ravel() for a in np.indices(self.shape))
+        """(ix, iy, iz) full-box integer indices of every simulated particle, flattened order."""
+        return tuple((a + o).ravel() for a, o in zip(np.indices(self.shape), self.origin))
 
     @cached_property
     def positions(self):
         """Initial particle centres (x, y, z) [m], shape (N, 3); z < 0 below the surface."""
-        nx, ny, _ = self.shape
+        nx, ny, _ = self.full_shape
         ix, iy, iz = self.indices
         dx = self.spacing
         x = (ix - 0.5 * (nx - 1)) * dx
@@ -78,7 +92,7 @@ class Lattice:
     @cached_property
     def initial_state(self):
         """ACTIVE or BOUNDARY per particle (int8)."""
-        nx, ny, nz = self.shape
+        nx, ny, nz = self.full_shape
         ix, iy, iz = self.indices
         side = self._lateral_boundary(ix, nx, self.dimension >= 2) | self._lateral_boundary(iy, ny, self.dimension == 3)
         bottom = iz >= nz - self.boundary_layers
@@ -86,19 +100,54 @@ class Lattice:
 
     @cached_property
     def irradiated_columns(self):
-        """Column numbers (ix * ny + iy) of the interior columns, which the flat-top beam covers."""
-        nx, ny, nz = self.shape
-        top = self.initial_state.reshape(nx * ny, nz)[:, 0]
+        """Column numbers (ix * ny + iy, simulated indexing) of the interior columns the beam covers."""
+        top = self.initial_state.reshape(-1, self.shape[2])[:, 0]
         return np.flatnonzero(top == ACTIVE).astype(np.int64)
 
     @cached_property
     def axis_columns(self):
-        """The irradiated column(s) nearest the beam axis: 1, 2 or 4 by parity of the interior."""
-        nx, ny, _ = self.shape
+        """The simulated column(s) nearest the beam axis: 1, 2 or 4 by parity of the box."""
         centre = []
-        for n, used in ((nx, self.dimension >= 2), (ny, self.dimension == 3)):
-            centre.append([n // 2] if (n % 2 or not used) else [n // 2 - 1, n // 2])
+        for axis, used in ((0, self.dimension >= 2), (1, self.dimension == 3)):
+            n, o = self.full_shape[axis], self.origin[axis]
+            full = [n // 2] if (n % 2 or not used) else [n // 2 - 1, n // 2]
+            centre.append(sorted({i - o for i in full if i - o >= 0}))
+        ny = self.shape[1]
         return np.array([ix * ny + iy for ix in centre[0] for iy in centre[1]], dtype=np.int64)
+
+    @property
+    def reach(self):
+        """Largest |offset| of the stencil, in lattice steps."""
+        return int(np.abs(self.stencil[0]).max()) if self.stencil[0].size else 0
+
+    def neighbour_map(self, axis):
+        """Map from (local index + offset + reach) to the simulated index on a lateral axis, -1 outside.
+
+        Across a mirror plane the neighbour is the image of a simulated particle:
+        -(l + o) - 1 for an even full count (plane between two columns), -(l + o)
+        for an odd one (plane through the centre column).
+        """
+        pad = self.reach
+        n = self.shape[axis]
+        raw = np.arange(-pad, n + pad)
+        mapped = np.where((raw >= 0) & (raw < n), raw, -1)
+        if self.mirror[axis]:
+            image = -raw - (1 if self.full_shape[axis] % 2 == 0 else 0)
+            mapped = np.where((raw < 0) & (image < n), image, mapped)
+        return mapped.astype(np.int64)
+
+    @cached_property
+    def n_neighbour_pairs(self):
+        """Unique neighbour pairs of the simulated initial lattice within the kernel support."""
+        off = self.stencil[0]
+        pad = self.reach
+        maps = [self.neighbour_map(0), self.neighbour_map(1)]
+        n = 0
+        for ox, oy, oz in off:
+            cx = np.count_nonzero(maps[0][pad + ox: pad + ox + self.shape[0]] >= 0)
+            cy = np.count_nonzero(maps[1][pad + oy: pad + oy + self.shape[1]] >= 0)
+            n += cx * cy * max(self.shape[2] - abs(oz), 0)
+        return int(n // 2)
 
     @cached_property
     def stencil(self):

@@ -44,16 +44,6 @@ def energy_audit(run):
     return terms, (left - right) / scale
 
 
-def count_neighbour_pairs(lattice):
-    """Unique neighbour pairs of the initial lattice within the kernel support."""
-    nx, ny, nz = lattice.shape
-    offsets = lattice.stencil[0]
-    n = 0
-    for ox, oy, oz in offsets:
-        n += max(nx - abs(ox), 0) * max(ny - abs(oy), 0) * max(nz - abs(oz), 0)
-    return int(n // 2)
-
-
 def build_dataset(run, hist_t, history, probes, snap_t, snapshots, provenance):
     """Assemble the Dataset of a finished :class:`~sphablate.solver.run.Run`."""
     total, pe, evap = run.column_depths()
@@ -101,7 +91,9 @@ def build_dataset(run, hist_t, history, probes, snap_t, snapshots, provenance):
         "critical_temperature_K": run.material.critical_temperature,
         "solid_reflectivity": run.solid_reflectivity,
         "n_particles": lat.n_particles,
-        "n_neighbour_pairs": count_neighbour_pairs(lat),
+        "n_neighbour_pairs": lat.n_neighbour_pairs,
+        "dimension_simulated": lat.dimension,
+        "reduction": run.reduction.summary,
         "n_steps": run.n_steps,
         "h_over_dx": lat.h_over_dx,
         "laplacian_moment": lat.laplacian_moment,

@@ -9,9 +9,9 @@ import numpy as np
 
 from .. import __version__, materials
 from ..physics.optics import reflectivity
-from . import output
+from . import output, reduction
 from .lattice import ACTIVE, BOUNDARY, EJECTED, EVAPORATED, Lattice
-from .step import N_AUDIT, OK, StepConfig, advance
+from .step import N_AUDIT, OK, StepConfig, advance, update_properties
 
 STEPS_PER_CALL = 500  # steps between progress reports
 
@@ -40,12 +40,17 @@ class Run:
             dielectric_transition=phy["dielectric_transition"],
             constant_properties=not phy["temperature_dependent_properties"],
         )
-        self.lattice = Lattice(tuple(scene.lattice_shape), scene.spacing_m, dom["dimension"],
-                               dom["boundary_layers"], dom["smoothing_length_ratio"])
-        lat, mat = self.lattice, self.material
+        mat = self.material
         self.wavelength = las["wavelength_nm"] * 1e-9
         solid_R = las["solid_reflectivity"]
         self.solid_reflectivity = float(mat.solid_reflectivity(self.wavelength) if solid_R is None else solid_R)
+        self.reduction = reduction.plan(scene, mat, self.solid_reflectivity)
+        red = self.reduction
+        counts = [round(side / dom["spacing_um"]) for side in red.size_um]
+        full_shape = tuple(counts) if red.dimension == 3 else (counts[0] if red.dimension == 2 else 1, 1, counts[-1])
+        self.lattice = Lattice(full_shape, scene.spacing_m, red.dimension, dom["boundary_layers"],
+                               dom["smoothing_length_ratio"], red.mirror)
+        lat = self.lattice
         rho0 = float(mat.density(300.0))
         nx, ny, nz = lat.shape
         self.cfg = StepConfig(
@@ -74,6 +79,8 @@ class Run:
         self.work = [np.zeros(n) for _ in range(7)]  # T, k, V, cp, power, conductance, sink
         self.offsets, self.G, self.r = lat.stencil
         self.is_boundary = (self.state == BOUNDARY).astype(np.float64)
+        self.xmap, self.ymap = lat.neighbour_map(0), lat.neighbour_map(1)
+        update_properties(self.h, self.state, self.mfrac, mat.params, self.cfg, nz, *self.work[:4])
 
     @property
     def T(self):
@@ -92,6 +99,7 @@ class Run:
         while self.clock[0] < t_stop * (1.0 - 1e-14):
             code = advance(t_stop, self.clock, self.h, self.mfrac, self.state, self.top, self.t_eject,
                            self.v_eject, self.lattice.irradiated_columns, self.is_boundary, self.offsets, self.G, self.r,
+                           self.xmap, self.ymap,
                            self.material.params, self.cfg, *self.work, self.audit, STEPS_PER_CALL)
             if code != OK:
                 i = int(self.clock[2])

@@ -81,7 +81,7 @@ def update_properties(h, state, mfrac, p, cfg, depth, T, k, V, cp):
 
 
 @njit(parallel=True, cache=True)
-def conduction(offsets, G, state, T, k, V, is_boundary, cfg, depth, power, conductance, sink):
+def conduction(offsets, G, xmap, ymap, state, T, k, V, is_boundary, cfg, depth, power, conductance, sink):
     """Gather the SPH conduction power P_i [W], sum_j c_ij and the power into boundary neighbours.
 
     Only the top ``depth`` layers are swept: below them every particle is still
@@ -89,9 +89,11 @@ def conduction(offsets, G, state, T, k, V, is_boundary, cfg, depth, power, condu
     Offsets are looped outside and a column's layers inside, branch-free (a
     removed neighbour has k = V = 0 and so contributes 0), so the inner loop is
     contiguous; each particle still sums its neighbours in the fixed stencil
-    order, whatever the number of threads.
+    order, whatever the number of threads. ``xmap``/``ymap`` give the lateral
+    neighbour index (-1 outside the box; the mirror image across a symmetry plane).
     """
     nx, ny, nz = cfg.nx, cfg.ny, cfg.nz
+    pad = (xmap.size - nx) // 2
     for col in prange(nx * ny):
         ix = col // ny
         iy = col % ny
@@ -101,9 +103,9 @@ def conduction(offsets, G, state, T, k, V, is_boundary, cfg, depth, power, condu
             conductance[base + iz] = 0.0
             sink[base + iz] = 0.0
         for o in range(G.size):
-            jx = ix + offsets[o, 0]
-            jy = iy + offsets[o, 1]
-            if jx < 0 or jx >= nx or jy < 0 or jy >= ny:
+            jx = xmap[ix + offsets[o, 0] + pad]
+            jy = ymap[iy + offsets[o, 1] + pad]
+            if jx < 0 or jy < 0:
                 continue
             oz = offsets[o, 2]
             jbase = (jx * ny + jy) * nz + oz
@@ -124,19 +126,20 @@ def conduction(offsets, G, state, T, k, V, is_boundary, cfg, depth, power, condu
 
 
 @njit(cache=True)
-def position_divergence(i, offsets, G, r, state, V, cfg):
+def position_divergence(i, offsets, G, r, xmap, ymap, state, V, cfg):
     """div r_i = sum_j V_j r_ij^2 G_ij over present neighbours (Eq. 13); d on a full lattice."""
     nx, ny, nz = cfg.nx, cfg.ny, cfg.nz
+    pad = (xmap.size - nx) // 2
     iz = i % nz
     col = i // nz
     iy = col % ny
     ix = col // ny
     div = 0.0
     for o in range(G.size):
-        jx = ix + offsets[o, 0]
-        jy = iy + offsets[o, 1]
+        jx = xmap[ix + offsets[o, 0] + pad]
+        jy = ymap[iy + offsets[o, 1] + pad]
         jz = iz + offsets[o, 2]
-        if jx < 0 or jx >= nx or jy < 0 or jy >= ny or jz < 0 or jz >= nz:
+        if jx < 0 or jy < 0 or jz < 0 or jz >= nz:
             continue
         j = (jx * ny + jy) * nz + jz
         if state[j] < EJECTED:
@@ -145,7 +148,7 @@ def position_divergence(i, offsets, G, r, state, V, cfg):
 
 
 @njit(cache=True)
-def surface_shares(c, top, offsets, G, r, state, mfrac, V, cfg, idx, share):
+def surface_shares(c, top, offsets, G, r, xmap, ymap, state, mfrac, V, cfg, idx, share):
     """Particles of column c that take its surface energy, and their shares (summing to 1).
 
     Writes up to 3 particle indices into idx and shares into share; returns their count.
@@ -167,7 +170,7 @@ def surface_shares(c, top, offsets, G, r, state, mfrac, V, cfg, idx, share):
     n = 0
     for iz in range(top, min(top + 3, last)):
         i = base + iz
-        if position_divergence(i, offsets, G, r, state, V, cfg) < cfg.divergence_threshold:
+        if position_divergence(i, offsets, G, r, xmap, ymap, state, V, cfg) < cfg.divergence_threshold:
             idx[n] = i
             n += 1
     if n == 0:
@@ -180,7 +183,7 @@ def surface_shares(c, top, offsets, G, r, state, mfrac, V, cfg, idx, share):
 
 @njit(cache=True)
 def advance(t_stop, clock, h, mfrac, state, top, t_eject, v_eject, columns, is_boundary,
-            offsets, G, r, p, cfg, T, k, V, cp, power, conductance, sink, audit, max_steps):
+            offsets, G, r, xmap, ymap, p, cfg, T, k, V, cp, power, conductance, sink, audit, max_steps):
     """Advance the state from clock[0] to t_stop [s] (at most max_steps steps).
 
     clock = [t, steps, bad particle, heated depth]; arrays are updated in place.
@@ -204,6 +207,9 @@ def advance(t_stop, clock, h, mfrac, state, top, t_eject, v_eject, columns, is_b
     reach = 0
     for o in range(G.size):
         reach = max(reach, abs(offsets[o, 2]))
+    for i in range(h.size):  # the heated depth of the state as handed in
+        if state[i] == ACTIVE and h[i] > COLD_ENTHALPY and i % nz + 1 > clock[3]:
+            clock[3] = i % nz + 1
     steps = 0
     while clock[0] < t_stop * (1.0 - 1e-14) and steps < max_steps:
         t = clock[0]
@@ -212,7 +218,7 @@ def advance(t_stop, clock, h, mfrac, state, top, t_eject, v_eject, columns, is_b
             heated = max(heated, top[columns[a]] + 2)  # the surface and the layer below take energy
         depth = min(nz, heated + reach)
         update_properties(h, state, mfrac, p, cfg, depth, T, k, V, cp)
-        conduction(offsets, G, state, T, k, V, is_boundary, cfg, depth, power, conductance, sink)
+        conduction(offsets, G, xmap, ymap, state, T, k, V, is_boundary, cfg, depth, power, conductance, sink)
         # surface rates at time t (for the step size)
         I_t = intensity(t, cfg.fluence, cfg.duration)
         for a in range(n_cols):
@@ -225,7 +231,8 @@ def advance(t_stop, clock, h, mfrac, state, top, t_eject, v_eject, columns, is_b
             col_R[a] = reflectivity(Ts, cfg.wavelength, cfg.solid_reflectivity, cfg.fresnel, p)
             col_mdot[a] = evaporation_flux(Ts, p) if (cfg.evaporation and Ts >= p.melting_point) else 0.0
             col_loss[a] = heat_loss_flux(Ts, p) * cfg.area if cfg.heat_loss else 0.0
-            col_n[a] = surface_shares(c, top[c], offsets, G, r, state, mfrac, V, cfg, col_idx[a], col_share[a])
+            col_n[a] = surface_shares(c, top[c], offsets, G, r, xmap, ymap, state, mfrac, V, cfg, col_idx[a],
+                                      col_share[a])
             q = (1.0 - col_R[a]) * I_t * cfg.area - p.latent_heat_vaporisation * col_mdot[a] * cfg.area - col_loss[a]
             for b in range(col_n[a]):
                 extra[col_idx[a, b]] += col_share[a, b] * q

@@ -1,0 +1,29 @@
+# Dataset card (format: sphablate/datasets.py). Validate with: sphablate data check
+# Measured points go in the CSV named by points_file; add them with
+#   sphablate data import-wpd EXPORT.csv --dataset lutey2013_1064nm_0p5ns
+format: sphablate-dataset/1
+id: lutey2013_1064nm_0p5ns
+title: "Lutey et al. 2013: 1064 nm, 0.5 ns, single pulse (high scan speed)"
+citation: "Lutey AH, Sozzi M, Carmignato S, Selleri S, Cucinotta A, Molari PG. Nanosecond and sub-nanosecond pulsed laser ablation of thin single and multi-layer packaging films. Appl Surf Sci 2013;285:300-8."
+doi: 10.1016/j.apsusc.2013.08.054
+doi_note: null
+laser: "1064 nm, sub-nanosecond pulsed"
+wavelength_nm: 1064
+pulse_duration_ns: 0.5
+pulse_duration_note: "0.5-0.8 ns reported; 0.5 ns simulated (as in Zhong et al. 2024)"
+pulse_mode: single
+fluence_range_J_cm2: [0.5, 20]
+source_figure: "Zhong et al. 2024 Fig. 8 (the paper's ref. [22])"
+target: "Aluminium films 20-50 um thick (packaging films)"
+surface: "Not stated in Zhong et al. 2024."
+depth_measurement: "Not stated in Zhong et al. 2024 (the only source read for this card); to be filled in from the original paper."
+notes: "High scan speed, no pulse overlap."
+# Solid reflectivity override for the simulation (null: the material's value at this wavelength).
+solid_reflectivity: null
+# Axis units of the source figure, used by import-wpd (check them when digitising).
+figure_units: {fluence: J/cm2, depth: um}
+# Sanity bounds [um] for imported depths: a guard against axis/unit slips, not data.
+accept_depth_um: [0, 10]
+points_file: lutey2013_1064nm_0p5ns.csv
+# 'awaiting digitisation' (CSV holds the header only) | 'digitised' | 'synthetic'
+points: awaiting digitisation

@@ -1,0 +1,106 @@
+"""Model reduction: simulate only what a scene requires (``numerics.reduce``, ``domain.dimension: auto``).
+
+Three reductions, each recorded with its reason in the output attributes:
+
+- **symmetry** (exact): the flat-top beam on a box centred on the axis is symmetric
+  in x and y, so only x >= 0 (and y >= 0) is simulated, neighbours across a plane
+  being mirror images (:meth:`Lattice.neighbour_map`);
+- **depth**: layers deeper than the surface can recede plus DEPTH_REACH thermal
+  diffusion lengths L = sqrt(a_max t_end) are replaced by the same 300 K sink. The
+  recession is bounded by energy: at most (1 - R_min) F / (rho_0 e_min), with e_min
+  the least specific energy that removes material (h(0.91 T_c) by phase explosion,
+  h(T_m) + L_v by evaporation);
+- **dimension** (``dimension: auto`` only): when LATERAL_REACH diffusion lengths are
+  shorter than the distance from the axis to the cold side layers, the sides cannot
+  influence the axis and a 1D column gives the axis depth; otherwise 3D is kept.
+
+a_max is the largest k / (rho c_p) of the material between 300 K and 0.8 T_c (the
+paper's 2000 W/(m K) above 0.8 T_c acts only in the thin layer about to be ejected).
+"""
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..physics.optics import reflectivity
+
+DEPTH_REACH = 6.0  # erfc(3) = 2e-5: the sink's influence on the surface is far below that
+LATERAL_REACH = 3.0  # the axis sees the sides' cooling at the erfc(1.5) = 3 % level at most
+
+
+@dataclass(frozen=True)
+class Reduction:
+    """What is simulated: the (possibly reduced) domain, the mirror planes and the reasons."""
+
+    dimension: int
+    size_um: tuple
+    mirror: tuple
+    reasons: tuple
+
+    @property
+    def summary(self):
+        return "; ".join(self.reasons)
+
+
+def max_diffusivity(material):
+    """Largest thermal diffusivity k / (rho c_p) [m2/s] between 300 K and the dielectric onset."""
+    T = np.linspace(300.0, material.dielectric_onset_temperature * (1 - 1e-9), 4000)
+    plain = material.with_options(dielectric_transition=False)
+    return float(np.max(plain.conductivity(T) / (plain.density(T) * plain.effective_heat_capacity(T))))
+
+
+def max_recession(scene, material, solid_reflectivity):
+    """Upper bound [m] of the surface recession: all absorbed energy spent removing material."""
+    d = scene.data
+    wavelength = d["laser"]["wavelength_nm"] * 1e-9
+    T = np.linspace(300.0, material.critical_temperature, 2000)
+    R = [reflectivity(t, wavelength, solid_reflectivity, d["physics"]["fresnel_reflectivity"], material.params) for t in T]
+    absorbed = (1.0 - min(R)) * d["laser"]["fluence_J_cm2"] * 1e4
+    costs = []
+    if d["physics"]["phase_explosion"]:
+        costs.append(float(material.enthalpy(material.phase_explosion_temperature)))
+    if d["physics"]["evaporation"]:
+        costs.append(float(material.enthalpy(material.melting_point)) + material.latent_heat_vaporisation)
+    if not costs:
+        return 0.0
+    return absorbed / (float(material.density(300.0)) * min(costs))
+
+
+def plan(scene, material, solid_reflectivity):
+    """The reduction of a scene (with ``numerics.reduce: false``: the box as given, 3D for auto)."""
+    d = scene.data
+    dom = d["domain"]
+    size = list(dom["size_um"])
+    dimension = 3 if dom["dimension"] == "auto" else dom["dimension"]
+    if not d["numerics"]["reduce"]:
+        return Reduction(dimension, tuple(size), (False, False), ("no reduction (numerics.reduce: false)",))
+    dx, layers = dom["spacing_um"], dom["boundary_layers"]
+    reasons = []
+    L = math.sqrt(max_diffusivity(material) * scene.end_time_s) * 1e6  # um
+    if dom["dimension"] == "auto":
+        to_sides = (round(size[0] / dx) - 2 * layers) / 2 * dx  # axis to the cold side layers, um
+        if LATERAL_REACH * L < to_sides:
+            dimension, size = 1, [size[-1]]
+            reasons.append(f"1D column: {LATERAL_REACH:g} diffusion lengths ({LATERAL_REACH * L:.2f} um) "
+                           f"< {to_sides:.2f} um from the axis to the cold sides")
+        else:
+            reasons.append(f"3D kept: {LATERAL_REACH:g} diffusion lengths ({LATERAL_REACH * L:.2f} um) "
+                           f">= {to_sides:.2f} um from the axis to the cold sides")
+    recession = max_recession(scene, material, solid_reflectivity) * 1e6
+    probe = max(d["output"]["probe_depths_um"], default=0.0)
+    reach_layers = math.ceil(2.0 * dom["smoothing_length_ratio"])
+    keep = max(recession + DEPTH_REACH * L, probe + dx)
+    layers_kept = math.ceil(keep / dx - 1e-9) + reach_layers + layers
+    if layers_kept < round(size[-1] / dx):
+        reasons.append(f"depth {layers_kept * dx:.1f} of {size[-1]:g} um: recession <= {recession:.2f} um plus "
+                       f"{DEPTH_REACH:g} diffusion lengths ({DEPTH_REACH * L:.2f} um), then the 300 K sink")
+        size[-1] = round(layers_kept * dx, 9)
+    else:
+        reasons.append(f"full depth: recession bound {recession:.2f} um plus {DEPTH_REACH:g} diffusion lengths "
+                       f"({DEPTH_REACH * L:.2f} um) reach the bottom")
+    mirror = (dimension >= 2, dimension == 3)
+    if any(mirror):
+        reasons.append({2: "half box, mirror plane x = 0", 3: "quarter box, mirror planes x = 0 and y = 0"}[dimension]
+                       + " (flat beam on a centred box: exact)")
+    return Reduction(dimension, tuple(size), mirror, tuple(reasons))

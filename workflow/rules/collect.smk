@@ -1,0 +1,51 @@
+# Study tables: depths.nc (all runs on dataset x variant x fluence), metrics.csv, optics.nc.
+
+
+rule depths:
+    """Collect every dataset run and the measured points into one netCDF cube."""
+    input:
+        runs=PLAN.dataset_run_paths(RESULTS),
+        cards=PLAN.card_files(),
+        points=PLAN.points_files(),
+    output:
+        f"{RESULTS}/depths.nc",
+    conda:
+        "../envs/sphablate.yaml"
+    log:
+        f"{RESULTS}/logs/depths.log",
+    script:
+        "../scripts/collect_depths.py"
+
+
+rule metrics:
+    """RMSE, MAE, bias, MAPE, max error per dataset and variant at the measured fluences."""
+    input:
+        f"{RESULTS}/depths.nc",
+    output:
+        report(
+            f"{RESULTS}/metrics.csv",
+            caption="../report/metrics.rst",
+            category="Metrics",
+        ),
+    conda:
+        "../envs/sphablate.yaml"
+    log:
+        f"{RESULTS}/logs/metrics.log",
+    script:
+        "../scripts/metrics.py"
+
+
+rule optics:
+    """Reflectivity and absorption coefficient of the material over temperature (Figs 3-4)."""
+    output:
+        f"{RESULTS}/optics.nc",
+    params:
+        wavelengths_nm=config["optics"]["wavelengths_nm"],
+        material=config["optics"].get("material")
+        or (config.get("scene") or {}).get("material", "aluminium"),
+    conda:
+        "../envs/sphablate.yaml"
+    log:
+        f"{RESULTS}/logs/optics.log",
+    script:
+        "../scripts/optics.py"

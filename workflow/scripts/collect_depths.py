@@ -1,0 +1,12 @@
+"""rule depths: gather the runs into results/<study>/depths.nc (sphablate.study.collect_depths)."""
+
+from sphablate.io import write_netcdf_atomic
+from sphablate.study import collect_depths, make_plan
+
+plan = make_plan(snakemake.config)  # noqa: F821 (snakemake object)
+root = f"results/{plan.study}"
+run_files = {key: run.path(root) for key, run in plan.runs.items()}
+depths = collect_depths(plan, run_files)
+write_netcdf_atomic(depths, snakemake.output[0])  # noqa: F821
+with open(snakemake.log[0], "w") as log:  # noqa: F821
+    log.write(f"{depths}\n")
