@@ -2,7 +2,8 @@
 
 numba's own cache checks only the source file of each decorated function, so after
 an edit to a kernel it calls (a property law, say) it would load stale machine code.
-Keying the cache folder by a digest of every ``sphablate/*.py`` file rules that out
+Keying the cache folder by a digest of the sources that hold or feed numba code
+(``KERNEL_PACKAGES``) rules that out
 and lets concurrent jobs of a workflow share one compile. An explicit
 ``NUMBA_CACHE_DIR`` is respected as given; ``SPHABLATE_CACHE_DIR`` moves the base
 folder (default: ``$XDG_CACHE_HOME/sphablate`` or ``~/.cache/sphablate``).
@@ -13,11 +14,15 @@ import os
 from pathlib import Path
 
 
+#: sub-packages whose sources are compiled by numba (edits elsewhere need no recompilation)
+KERNEL_PACKAGES = ("physics", "solver", "materials")
+
+
 def source_digest():
-    """Short SHA-256 of the package's Python sources (sorted paths and contents)."""
+    """Short SHA-256 of the numba-compiled sources (sorted paths and contents)."""
     root = Path(__file__).parent
     digest = hashlib.sha256()
-    for path in sorted(root.rglob("*.py")):
+    for path in sorted(p for pkg in KERNEL_PACKAGES for p in (root / pkg).rglob("*.py")):
         digest.update(str(path.relative_to(root)).encode())
         digest.update(path.read_bytes())
     return digest.hexdigest()[:16]
