@@ -122,13 +122,17 @@ def test_3d_is_mirror_symmetric_in_x_and_y(make_scene):
 def test_results_identical_with_one_and_two_threads(make_scene):
     if numba.config.NUMBA_NUM_THREADS < 2:
         pytest.skip("numba has a single thread on this machine")
+    # 8,000 particles: large enough that the solver uses both threads
+    scene = make_scene(domain={"dimension": 3, "size_um": [4.0, 4.0, 4.0], "spacing_um": 0.2},
+                       laser={"fluence_J_cm2": 6.0, "pulse_duration_ns": 1.0}, numerics={"reduce": False})
     results = []
     before = numba.get_num_threads()
     try:
         for threads in (1, 2):
             numba.set_num_threads(threads)
-            run = Run(_small_3d(make_scene))
-            run.advance_to(2e-9)
+            run = Run(scene)
+            run.advance_to(1e-9)
+            assert run.threads == threads
             results.append((run.h.copy(), run.mfrac.copy(), run.state.copy(), run.n_steps))
     finally:
         numba.set_num_threads(before)

@@ -14,6 +14,9 @@ from .lattice import ACTIVE, BOUNDARY, EJECTED, EVAPORATED, Lattice
 from .step import N_AUDIT, OK, StepConfig, advance, update_properties
 
 STEPS_PER_CALL = 500  # steps between progress reports
+#: below this many particles a step is too short to share: run single-threaded (results are
+#: identical for any thread count; waking threads costs more than it saves, badly so on a busy machine)
+MIN_PARTICLES_PER_THREAD = 4000
 
 
 class SimulationError(RuntimeError):
@@ -78,6 +81,7 @@ class Run:
         self.audit = np.zeros(N_AUDIT)
         self.work = [np.zeros(n) for _ in range(7)]  # T, k, V, cp, power, conductance, sink
         self.offsets, self.G, self.r = lat.stencil
+        self.threads = 1  # numba threads of the last advance
         self.is_boundary = (self.state == BOUNDARY).astype(np.float64)
         self.xmap, self.ymap = lat.neighbour_map(0), lat.neighbour_map(1)
         update_properties(self.h, self.state, self.mfrac, mat.params, self.cfg, nz, *self.work[:4])
@@ -96,6 +100,15 @@ class Run:
 
     def advance_to(self, t_stop, progress=None, end_time=None):
         """Step until t_stop [s], calling progress(t, end, steps, depth) every STEPS_PER_CALL steps."""
+        threads = numba.get_num_threads()
+        self.threads = max(1, min(threads, self.lattice.n_particles // MIN_PARTICLES_PER_THREAD))
+        numba.set_num_threads(self.threads)
+        try:
+            self._advance_to(t_stop, progress, end_time)
+        finally:
+            numba.set_num_threads(threads)
+
+    def _advance_to(self, t_stop, progress, end_time):
         while self.clock[0] < t_stop * (1.0 - 1e-14):
             code = advance(t_stop, self.clock, self.h, self.mfrac, self.state, self.top, self.t_eject,
                            self.v_eject, self.lattice.irradiated_columns, self.is_boundary, self.offsets, self.G, self.r,
@@ -192,5 +205,5 @@ def simulate(scene, progress=None):
             snapshots.append(run.snapshot())
     wall = time.perf_counter() - start
     provenance = {"sphablate_version": __version__, "git_commit": _git_commit(), "wall_time_s": wall,
-                  "threads": numba.get_num_threads()}
+                  "threads": run.threads}
     return output.build_dataset(run, hist_t, history, probes, snap_t, snapshots, provenance)
