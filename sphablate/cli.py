@@ -14,9 +14,11 @@ from typing import TextIO
 
 import yaml
 
+from sphablate.errors import SimulationError
+
 from sphablate.scene import Scene, SceneError, load_yaml
 
-EXIT_OK, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 2, 130
+EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
 
 _SET_HELP = ("override one scene key (repeatable); the value is read as YAML, e.g. "
              "--set laser.fluence_J_cm2=12.9 --set physics.evaporation=false "
@@ -153,6 +155,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
         print(f"wrote {args.output}: ablation depth {ds['ablation_depth'].item() * 1e6:.3f} um, "
               f"{ds.attrs['n_steps']} steps, wall time {ds.attrs['wall_time_s']:.1f} s",
               file=sys.stderr)
+        print(f"model: {ds.attrs['dimension_simulated']}D, {ds.attrs['n_particles']} particles; "
+              f"{ds.attrs['reduction']}", file=sys.stderr)
     return EXIT_OK
 
 
@@ -344,6 +348,9 @@ def main(argv: list[str] | None = None) -> int:
         print("sphablate: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
     except Exception as exc:
+        if isinstance(exc, SimulationError):
+            print(f"sphablate: simulation failed: {exc}", file=sys.stderr)
+            return EXIT_FAILED
         if not isinstance(exc, _input_errors()):
             raise
         for line in _describe(exc).splitlines():

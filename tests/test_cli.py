@@ -34,7 +34,8 @@ def fake_solver(monkeypatch):
                 progress(i * 1e-9, 10e-9, 10 * i, 0.01e-6 * i)
         return xr.Dataset({"ablation_depth": ((), 0.1e-6)},
                           attrs={"n_steps": 100, "wall_time_s": 1.5, "evaporation": True,
-                                 "end_time_ns": None})
+                                 "end_time_ns": None, "dimension_simulated": 1, "n_particles": 52,
+                                 "reduction": "stand-in"})
 
     module = types.ModuleType("sphablate.solver")
     module.simulate = simulate
@@ -222,3 +223,21 @@ def test_write_netcdf_atomic_keeps_old_file_on_error(tmp_path, monkeypatch):
     with pytest.raises(OSError):
         write_netcdf_atomic(small_dataset(), path)
     assert path.read_bytes() == b"old" and list(tmp_path.iterdir()) == [path]
+
+
+def test_run_reports_a_failed_simulation_with_exit_1(tmp_path, monkeypatch, capsys):
+    """A SimulationError (NaN/Inf) exits 1 with its message and leaves no output."""
+    import sphablate.solver as solver_pkg
+    from sphablate.cli import main
+    from sphablate.errors import SimulationError
+
+    def failing(scene, progress=None):
+        raise SimulationError("non-finite rate at particle 7")
+
+    monkeypatch.setattr(solver_pkg, "simulate", failing)
+    scene = tmp_path / "s.yaml"
+    scene.write_text("domain: {dimension: 1, size_um: [2.0]}\n")
+    out = tmp_path / "out.nc"
+    assert main(["run", str(scene), "-o", str(out), "--quiet"]) == 1
+    assert "non-finite rate at particle 7" in capsys.readouterr().err
+    assert not out.exists()

@@ -8,6 +8,7 @@ import numba
 import numpy as np
 
 from .. import __version__, materials
+from ..errors import SimulationError
 from ..physics.optics import reflectivity
 from . import output, reduction
 from .lattice import ACTIVE, BOUNDARY, EJECTED, EVAPORATED, Lattice
@@ -17,10 +18,6 @@ STEPS_PER_CALL = 500  # steps between progress reports
 #: below this many particles a step is too short to share: run single-threaded (results are
 #: identical for any thread count; waking threads costs more than it saves, badly so on a busy machine)
 MIN_PARTICLES_PER_THREAD = 4000
-
-
-class SimulationError(RuntimeError):
-    """The run produced non-finite values; the message names the particle and its state."""
 
 
 def _git_commit():
