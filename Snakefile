@@ -37,3 +37,6 @@ rule all:
 include: "workflow/rules/simulate.smk"
 include: "workflow/rules/collect.smk"
 include: "workflow/rules/figures.smk"
+include: "workflow/rules/ablation.smk"
+include: "workflow/rules/speed_accuracy.smk"
+include: "workflow/rules/stability.smk"

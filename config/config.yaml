@@ -38,12 +38,152 @@ variants:
   no_evaporation:            # Fig. 10's green squares: phase explosion the only removal
     physics:
       evaporation: false
+  # -- ablation study (snakemake ablation_study; docs/ablation.md): one piece of physics off --
+  no_phase_explosion:        # evaporation the only removal
+    physics: {phase_explosion: false}
+  constant_properties:       # 300 K properties throughout, as the earlier SPH model of Alshaer et al.
+    physics: {temperature_dependent_properties: false}
+  constant_reflectivity:     # the solid's reflectivity throughout (no R(T) of the heated surface)
+    physics: {fresnel_reflectivity: false}
+  no_dielectric_transition:  # no k = 2000 W/(m K) above 0.8 Tc (Wiedemann-Franz continues)
+    physics: {dielectric_transition: false}
+  no_heat_loss:              # no convection/radiation at the free surface (Eq. 9)
+    physics: {heat_loss: false}
+  divergence_surface:        # Eq. 13 surface detection instead of the voxel grid
+    numerics: {surface_detection: divergence}
+  lattice_density:           # the fixed lattice's density m/dx^3 in the SPH sums instead of rho(T)
+    physics: {density_in_conduction: lattice}
+  # -- uncertain inputs (physics.md Sec. 5); a value equal to the material's own shares full's runs --
+  Tc_6000: {material_parameters: {critical_temperature_K: 6000}}
+  Tc_6700: {material_parameters: {critical_temperature_K: 6700}}   # Morel 2009 (the default material)
+  Tc_7150: {material_parameters: {critical_temperature_K: 7150}}   # the Tc behind the paper's 1130 m/s (C3)
+  Tc_7500: {material_parameters: {critical_temperature_K: 7500}}
+  ideal_reflectivity:        # Lorentz-Drude film value: 0.918 (515 nm), 0.917 (532 nm), 0.949 (1064 nm)
+    laser: {solid_reflectivity: null}
+  practical_reflectivity:    # 0.8: Benavides et al. 2013, non-polished Al at 1064 nm; used at every
+    laser: {solid_reflectivity: 0.8}   # wavelength (no practical value at 515/532 nm is sourced here)
+  paper_vapour_pressure: {material_parameters: {vapour_pressure_constants: paper}}
+  handbook_vapour_pressure: {material_parameters: {vapour_pressure_constants: handbook}}
+  optics_dielectric_transition: {material_parameters: {optics_above_onset: dielectric_transition}}
+  optics_drude_continued: {material_parameters: {optics_above_onset: drude_continued}}
+  optics_frozen: {material_parameters: {optics_above_onset: frozen}}
+  resistivity_C1:            # sigma(T) near Tc: 301 uOhm cm at 0.8 Tc (calibrated to C1), not the line
+    material_parameters: {liquid_resistivity_near_critical_Ohm_m: 3.012e-6}
 
 datasets:
   select: all
   options:
     colina2011_1064nm_35ns:
       variants: [full, no_evaporation]
+
+# Ablation study (issue #6): `snakemake ablation_study` -> reports/<study>/ablation_study.html.
+# Not part of `snakemake` (all): every variant on every dataset below (~630 runs, ~2.5 h on 2
+# cores at this resolution). Runs with the main study's scene are shared. See docs/ablation.md.
+ablation:
+  variants: [full, no_evaporation, no_phase_explosion, constant_properties, constant_reflectivity,
+             no_dielectric_transition, no_heat_loss, divergence_surface, lattice_density,
+             Tc_6000, Tc_6700, Tc_7150, Tc_7500, ideal_reflectivity, practical_reflectivity,
+             paper_vapour_pressure, handbook_vapour_pressure, optics_dielectric_transition,
+             optics_drude_continued, optics_frozen, resistivity_C1]
+  # the four lasers (Lutey's multi-pulse set shares the 515 nm single-pulse runs)
+  datasets: [lutey2013_515nm_10ns_single, lutey2013_1064nm_0p5ns, colina2011_532nm_10ns,
+             colina2011_1064nm_35ns]
+  fluence_points: 8          # = the study's fluence_points, so full/no_evaporation runs are shared
+  extra_fluences:            # added per dataset: C5's 12.9 / 17.4 J/cm2 and a finer onset grid
+    colina2011_1064nm_35ns: [11.0, 12.9, 16.0, 17.4]
+    lutey2013_1064nm_0p5ns: [5.0]      # C7: 5-20 J/cm2
+  # uncertain input -> the variants that span it (the spread of depth across them ranks it)
+  sensitivity:
+    critical_temperature: [Tc_6000, Tc_6700, Tc_7150, Tc_7500]
+    solid_reflectivity: [ideal_reflectivity, practical_reflectivity]
+    vapour_pressure_constants: [paper_vapour_pressure, handbook_vapour_pressure]
+    optics_above_onset: [optics_dielectric_transition, optics_drude_continued, optics_frozen]
+    near_critical_resistivity: [full, resistivity_C1]
+
+# Speed/accuracy trade (issue #5): `snakemake speed_accuracy` -> results/<study>/speed_accuracy.nc,
+# reports/<study>/speed_accuracy.html. Not part of `snakemake` (all). One representative scene per
+# laser; every spacing with the base setting, then one setting changed at a time. The geometry is
+# the paper's box at every spacing (sinks boundary_um thick): 0.3 um is left out, it divides neither
+# 10.4 um nor the 0.4 um sinks and is not on the ratio-2 sequence Richardson needs. Unreduced runs
+# (reduce: false, the full box) only at 0.4/0.2 um: at 0.1 um the full box is 239,616 particles.
+# 68 runs. See docs/speed_accuracy.md.
+speed_accuracy:
+  scenes:                    # a list: a --configfile replaces it whole
+    - {dataset: lutey2013_515nm_10ns_single, fluence_J_cm2: 7.5}
+    - {dataset: lutey2013_1064nm_0p5ns, fluence_J_cm2: 10.0}
+    - {dataset: colina2011_532nm_10ns, fluence_J_cm2: 15.0}
+    - {dataset: colina2011_1064nm_35ns, fluence_J_cm2: 17.4}
+  domain: {dimension: auto, size_um: [4.8, 4.8, 10.4]}
+  boundary_um: 0.4           # sink thickness; boundary_layers = boundary_um / spacing
+  spacings_um: [0.4, 0.2, 0.1]
+  base: {smoothing_length_ratio: 1.5, max_time_step_s: 5.0e-12, reduce: true}
+  sweeps:                    # one setting changed at a time, at every spacing
+    smoothing_length_ratio: [1.2, 2.0]
+    max_time_step_s: [2.0e-11, 5.0e-11]
+    reduce: [false]
+  sweep_spacings_um:         # a sweep at fewer spacings (cost)
+    reduce: [0.4, 0.2]
+  tolerance: 0.02            # recommendation: the cheapest point within 2 % of the reference depth
+  cost: pair_steps           # "cheapest" by neighbour pairs x steps (machine-independent) or wall_time_s
+
+# Stability at the corners (issue #5): `snakemake stability` -> results/<study>/stability.csv,
+# reports/<study>/stability.html. Cheap scenes (1D columns, one small 2D slab and 3D box), the
+# same in the quick study. Every run: finite, |energy_balance_error| < energy_tolerance, no
+# particle in the target above Tc + max_temperature_change_K; depth non-decreasing along each
+# sweep; expect_zero_depth: nothing removed at all. role diffusion*: the explicit-conduction cost
+# where k = 2000 W/(m K) above 0.8 Tc limits the step (with / without the dielectric transition).
+stability:
+  energy_tolerance: 1.0e-9
+  sweeps:
+    - name: short_pulse_0p5ns          # 0.5 ns at 20 J/cm2 and far beyond (100 J/cm2: ~430 GW/cm2)
+      scene: {laser: {wavelength_nm: 1064, pulse_duration_ns: 0.5}, domain: {dimension: 1, size_um: [12.0], spacing_um: 0.2}}
+      fluences_J_cm2: [1.0, 10.0, 20.0, 100.0]
+    - name: long_pulse_35ns            # 35 ns up to 46.5 J/cm2
+      scene: {laser: {wavelength_nm: 1064, pulse_duration_ns: 35}, domain: {dimension: 1, size_um: [12.0], spacing_um: 0.2}}
+      fluences_J_cm2: [9.0, 20.0, 46.5]
+    - name: below_threshold_1d
+      scene: {laser: {wavelength_nm: 515, pulse_duration_ns: 10}, domain: {dimension: 1, size_um: [6.0], spacing_um: 0.2}}
+      fluences_J_cm2: [0.1, 0.5]
+      expect_zero_depth: true
+    - name: below_threshold_2d
+      scene: {laser: {wavelength_nm: 515, pulse_duration_ns: 10}, domain: {dimension: 2, size_um: [2.0, 3.0], spacing_um: 0.2}}
+      fluences_J_cm2: [0.5]
+      expect_zero_depth: true
+    - name: below_threshold_3d
+      scene: {laser: {wavelength_nm: 515, pulse_duration_ns: 10}, domain: {dimension: 3, size_um: [1.6, 1.6, 2.0], spacing_um: 0.2}}
+      fluences_J_cm2: [0.5]
+      expect_zero_depth: true
+    - name: max_dt_10x                 # 10x the default maximum time step (5e-12 s)
+      scene: {laser: {wavelength_nm: 515, pulse_duration_ns: 10}, domain: {dimension: 1, size_um: [6.0], spacing_um: 0.2}, numerics: {max_time_step_s: 5.0e-11}}
+      fluences_J_cm2: [2.0, 7.5, 15.0]
+    - name: coarsest_0p4um
+      scene: {laser: {wavelength_nm: 1064, pulse_duration_ns: 0.5}, domain: {dimension: 1, size_um: [6.0], spacing_um: 0.4, boundary_layers: 1}}
+      fluences_J_cm2: [5.0, 20.0]
+    - name: finest_0p05um
+      scene: {laser: {wavelength_nm: 1064, pulse_duration_ns: 0.5}, domain: {dimension: 1, size_um: [3.0], spacing_um: 0.05, boundary_layers: 8}}
+      fluences_J_cm2: [5.0, 20.0]
+    - name: slab_2d
+      scene: {laser: {wavelength_nm: 515, pulse_duration_ns: 10}, domain: {dimension: 2, size_um: [2.0, 4.0], spacing_um: 0.2}}
+      fluences_J_cm2: [2.0, 15.0]
+    - name: box_3d
+      scene: {laser: {wavelength_nm: 515, pulse_duration_ns: 10}, domain: {dimension: 3, size_um: [1.6, 1.6, 4.0], spacing_um: 0.2}}
+      fluences_J_cm2: [2.0, 15.0]
+    - {name: diffusion_0p2um, role: diffusion, fluences_J_cm2: [25.0],
+       scene: {laser: {wavelength_nm: 515, pulse_duration_ns: 10}, domain: {dimension: 1, size_um: [8.0], spacing_um: 0.2}}}
+    - {name: diffusion_0p1um, role: diffusion, fluences_J_cm2: [25.0],
+       scene: {laser: {wavelength_nm: 515, pulse_duration_ns: 10}, domain: {dimension: 1, size_um: [8.0], spacing_um: 0.1, boundary_layers: 4}}}
+    - {name: diffusion_0p05um, role: diffusion, fluences_J_cm2: [25.0],
+       scene: {laser: {wavelength_nm: 515, pulse_duration_ns: 10}, domain: {dimension: 1, size_um: [8.0], spacing_um: 0.05, boundary_layers: 8}}}
+    - {name: diffusion_0p2um_no_dielectric, role: diffusion_reference, fluences_J_cm2: [25.0],
+       scene: {laser: {wavelength_nm: 515, pulse_duration_ns: 10}, physics: {dielectric_transition: false}, domain: {dimension: 1, size_um: [8.0], spacing_um: 0.2}}}
+    - {name: diffusion_0p1um_no_dielectric, role: diffusion_reference, fluences_J_cm2: [25.0],
+       scene: {laser: {wavelength_nm: 515, pulse_duration_ns: 10}, physics: {dielectric_transition: false}, domain: {dimension: 1, size_um: [8.0], spacing_um: 0.1, boundary_layers: 4}}}
+    - {name: diffusion_0p05um_no_dielectric, role: diffusion_reference, fluences_J_cm2: [25.0],
+       scene: {laser: {wavelength_nm: 515, pulse_duration_ns: 10}, physics: {dielectric_transition: false}, domain: {dimension: 1, size_um: [8.0], spacing_um: 0.05, boundary_layers: 8}}}
+    - {name: diffusion_3d_0p1um, role: diffusion, fluences_J_cm2: [25.0],
+       scene: {laser: {wavelength_nm: 515, pulse_duration_ns: 10}, domain: {dimension: 3, size_um: [1.6, 1.6, 4.0], spacing_um: 0.1, boundary_layers: 4}}}
+    - {name: diffusion_3d_0p1um_no_dielectric, role: diffusion_reference, fluences_J_cm2: [25.0],
+       scene: {laser: {wavelength_nm: 515, pulse_duration_ns: 10}, physics: {dielectric_transition: false}, domain: {dimension: 3, size_um: [1.6, 1.6, 4.0], spacing_um: 0.1, boundary_layers: 4}}}
 
 # Figs 5-6: one run with temperature probes and particle snapshots.
 evolution:
@@ -52,7 +192,14 @@ evolution:
   fluence_J_cm2: 7.5
   snapshot_times_ns: [4, 5, 6, 8, 10]
   probe_depths_um: [0.0, 0.2, 0.4, 0.6, 0.8]   # on particle layers (multiples of the spacing)
-  resolution: null           # null: the study resolution above
+  # the paper's whole 3D box, unreduced, so Fig. 6 shows every particle (~20 s)
+  resolution:
+    domain:
+      dimension: 3
+      size_um: [4.8, 4.8, 10.4]
+      spacing_um: 0.2
+    numerics:
+      reduce: false
 
 # Figs 3-4: optical properties over temperature.
 optics:

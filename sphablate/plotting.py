@@ -9,6 +9,8 @@ and returns a :class:`matplotlib.figure.Figure`; the notebooks under
 - :func:`snapshot_figure` -- Fig. 6, 3D cut-away and side views of the particles;
 - :func:`depth_figure` -- Figs 7-10, ablation depth vs fluence with the measured points,
   or a visible note when a dataset has none.
+- :func:`ablation_depth_figure`, :func:`ablation_change_figure`, :func:`sensitivity_figure` --
+  the ablation-study report (depth per variant, change vs full, sensitivity ranking).
 """
 
 from __future__ import annotations
@@ -18,10 +20,13 @@ import matplotlib
 matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.ticker  # noqa: E402
 import numpy as np  # noqa: E402
 import xarray as xr  # noqa: E402
 
-__all__ = ["depth_figure", "locate", "optics_figure", "save", "snapshot_figure", "temperature_history_figure"]
+__all__ = ["ablation_change_figure", "ablation_depth_figure", "depth_figure", "locate", "optics_figure", "save",
+           "sensitivity_figure", "snapshot_figure", "temperature_history_figure",
+           "convergence_figure", "pareto_figure", "stability_checks_figure", "stability_cost_figure"]
 
 NO_POINTS_NOTE = "no measured points (awaiting digitisation)"
 _WAVELENGTH_COLOURS = {515: "tab:green", 532: "tab:blue", 1064: "tab:red"}
@@ -320,4 +325,376 @@ def depth_figure(depths: xr.Dataset, datasets: list[str], title: str = "", figur
         study = depths.attrs.get("study", "")
         fig.text(0.01, footer, f"study: {study}; resolution: {depths.attrs.get('resolution', '')}",
                  fontsize=7.5, color="0.35", ha="left", va="top")
+    return fig
+
+
+# --------------------------------------------------------------------------
+# ablation study (issue #6; sphablate.ablation computes the numbers)
+# --------------------------------------------------------------------------
+
+#: colours of the ablation variants' curves (cycled; the full model is always black)
+_ABLATION_COLOURS = ["tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown",
+                     "tab:pink", "tab:olive", "tab:cyan", "tab:gray"]
+_GROUP_STYLES = ["-", "--", "-.", ":"]
+
+
+def _ablation_panels(variants, groups):
+    """(switches, uncertain): the variants in the 'physics off' and 'uncertain inputs' panels."""
+    uncertain = [v for members in groups.values() for v in members if v != "full" and v in variants]
+    uncertain = list(dict.fromkeys(uncertain))
+    switches = [v for v in variants if v != "full" and v not in uncertain]
+    return switches, uncertain
+
+
+def ablation_depth_figure(depths: xr.Dataset, groups: dict | None = None, shared: dict | None = None):
+    """Depth vs fluence per dataset, one curve per ablation variant.
+
+    One row per dataset; left: the model with one piece of physics off (or swapped), right:
+    the uncertain inputs (the variants of ``groups``, one colour per input, one line style
+    per value). The full model is the thick black line in both. A variant whose runs are the
+    full model's own (``shared``, e.g. ``Tc_6700``) is not drawn again; the legend says so.
+
+    Parameters
+    ----------
+    depths : xarray.Dataset
+        The ablation cube (``results/<study>/ablation/depths.nc``).
+    groups : dict, optional
+        Uncertain input -> variant names (config ``ablation.sensitivity``).
+    shared : dict, optional
+        Variant -> the variant whose runs it shares (:func:`sphablate.ablation.shared_with`).
+    """
+    groups = groups or {}
+    shared = shared or {}
+    variants = [str(v) for v in depths["variant"].values]
+    switches, uncertain = _ablation_panels(variants, groups)
+    datasets = list(depths["dataset"].values)
+    group_of = {v: g for g, members in groups.items() for v in members}
+    group_colour = {g: _ABLATION_COLOURS[i % len(_ABLATION_COLOURS)] for i, g in enumerate(groups)}
+    switch_colour = {v: _ABLATION_COLOURS[i % len(_ABLATION_COLOURS)] for i, v in enumerate(switches)}
+    with plt.rc_context(_STYLE):
+        fig, axes = plt.subplots(len(datasets), 2, figsize=(13, 3.6 * len(datasets) + 0.6), squeeze=False,
+                                 sharex="row")
+        for i, dataset in enumerate(datasets):
+            ds = depths.sel(dataset=dataset)
+            laser = f"{float(ds['wavelength_nm']):g} nm, {float(ds['pulse_duration_ns']):g} ns"
+            for j, (panel, members) in enumerate((("physics switched off or swapped", switches),
+                                                  ("uncertain inputs (physics.md Sec. 5)", uncertain))):
+                ax = axes[i, j]
+                for variant in ["full", *members]:
+                    if variant in shared:
+                        continue  # the full model's own runs: named in the legend below
+                    d = ds["ablation_depth"].sel(variant=variant)
+                    ok = np.isfinite(d.values)
+                    if variant == "full":
+                        style = dict(color="k", lw=2.6, marker="o", ms=4, ls="-", zorder=5)
+                    elif j == 0:
+                        style = dict(color=switch_colour[variant], lw=1.4, marker="o", ms=3, ls="-")
+                    else:
+                        g = group_of[variant]
+                        k = [m for m in groups[g] if m != "full" and m not in shared].index(variant)
+                        style = dict(color=group_colour[g], lw=1.5, marker="o", ms=3,
+                                     ls=_GROUP_STYLES[k % len(_GROUP_STYLES)])
+                    # every variant gets its legend entry (in the same order on every row)
+                    ax.plot(d["fluence"].values[ok], d.values[ok], label=variant, **style)
+                ax.set_ylim(bottom=0)
+                ax.set_ylabel(r"Ablation depth ($\mu$m)")
+                ax.set_title(f"{dataset} ({laser}): {panel}", fontsize=9.5)
+                if i == len(datasets) - 1:
+                    ax.set_xlabel(r"Fluence (J/cm$^2$)")
+        for j, members in enumerate((switches, uncertain)):
+            # one legend per column, under the last row: the curves stay visible
+            handles, labels = axes[0, j].get_legend_handles_labels()
+            same = [v for v in members if v in shared]
+            if same:
+                handles.append(plt.Line2D([], [], color="none"))
+                labels.append("= full (same runs):\n" + ",\n".join(same))
+            axes[-1, j].legend(handles, labels, loc="upper center", bbox_to_anchor=(0.5, -0.14 - 0.1 / len(datasets)),
+                               ncol=3 if j == 0 else 2, fontsize=8, frameon=False)
+        fig.suptitle(f"Ablation study {depths.attrs.get('study', '')}: depth against fluence per variant "
+                     f"(resolution {depths.attrs.get('resolution', '')})", fontsize=11)
+        fig.tight_layout(rect=(0, 0, 1, 0.985))
+    return fig
+
+
+def ablation_change_figure(changes, variants: list | None = None, clip_percent: float = 100.0):
+    """Heat map of the depth change of each variant relative to ``full`` [%], per dataset and fluence.
+
+    Parameters
+    ----------
+    changes : pandas.DataFrame
+        :func:`sphablate.ablation.depth_changes`.
+    variants : list of str, optional
+        Row order (default: as in ``changes``, ``full`` left out).
+    clip_percent : float
+        Colour scale limit; cells beyond it are drawn at the limit and annotated with the value.
+
+    Cells where the full model removes nothing (change undefined in %) are hatched and annotated
+    with the absolute change in um when it is not zero.
+    """
+    variants = [v for v in (variants or list(dict.fromkeys(changes["variant"]))) if v != "full"]
+    datasets = list(dict.fromkeys(changes["dataset"]))
+    widths = [max(1, changes[changes["dataset"] == d]["fluence_J_cm2"].nunique()) for d in datasets]
+    with plt.rc_context(_STYLE):
+        fig, axes = plt.subplots(1, len(datasets), figsize=(2.2 + 0.62 * sum(widths) + 0.5 * len(datasets),
+                                                            1.2 + 0.33 * len(variants)),
+                                 gridspec_kw={"width_ratios": widths}, squeeze=False, sharey=True)
+        image = None
+        for ax, dataset in zip(axes[0], datasets):
+            part = changes[changes["dataset"] == dataset]
+            fluences = sorted(part["fluence_J_cm2"].unique())
+            pct = part.pivot_table(index="variant", columns="fluence_J_cm2", values="change_percent", dropna=False)
+            um = part.pivot_table(index="variant", columns="fluence_J_cm2", values="change_um", dropna=False)
+            pct = pct.reindex(index=variants, columns=fluences)
+            um = um.reindex(index=variants, columns=fluences)
+            values = pct.to_numpy(dtype=float)
+            run = part.pivot_table(index="variant", columns="fluence_J_cm2", values="depth_um", dropna=False)
+            simulated = np.isfinite(run.reindex(index=variants, columns=fluences).to_numpy(dtype=float))
+            image = ax.imshow(np.clip(values, -clip_percent, clip_percent), cmap="RdBu_r", vmin=-clip_percent,
+                              vmax=clip_percent, aspect="auto")
+            for r in range(values.shape[0]):
+                for c in range(values.shape[1]):
+                    v, a = values[r, c], um.to_numpy(dtype=float)[r, c]
+                    if np.isfinite(v):
+                        text = f"{v:+.0f}" if abs(v) >= 0.5 else "0"
+                        ax.text(c, r, text, ha="center", va="center", fontsize=6.5,
+                                color="white" if abs(v) > 0.6 * clip_percent else "k")
+                    elif not simulated[r, c]:
+                        ax.text(c, r, "not run", ha="center", va="center", fontsize=5.5, color="0.5")
+                    else:
+                        ax.add_patch(plt.Rectangle((c - 0.5, r - 0.5), 1, 1, fill=False, hatch="///",
+                                                   ec="0.75", lw=0))
+                        if np.isfinite(a) and abs(a) >= 5e-4:
+                            ax.text(c, r, f"{a:+.3f}\n\u00b5m", ha="center", va="center", fontsize=5.5)
+            ax.set_xticks(range(len(fluences)), [f"{f:g}" for f in fluences], rotation=90, fontsize=7.5)
+            ax.set_yticks(range(len(variants)), variants, fontsize=8)
+            ax.set_title(dataset, fontsize=8.5)
+            ax.set_xlabel(r"Fluence (J/cm$^2$)", fontsize=8)
+            ax.grid(False)
+        cbar = fig.colorbar(image, ax=axes[0].tolist(), fraction=0.025, pad=0.01)
+        cbar.set_label(f"depth change vs full (%), clipped at \u00b1{clip_percent:g}")
+        fig.suptitle("Depth change of each variant relative to the full model (hatched: full removes < 10 nm; "
+                     "the absolute change is written if not zero)", fontsize=9.5)
+    return fig
+
+
+def sensitivity_figure(table, overall=None):
+    """Bar chart of the uncertain inputs' effect on depth [% of the full model's mean depth].
+
+    One panel per dataset (inputs sorted by effect) plus, if ``overall`` is given
+    (:func:`sphablate.ablation.overall_ranking`), a panel with the mean over the datasets.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        :func:`sphablate.ablation.sensitivity`.
+    """
+    datasets = list(dict.fromkeys(table["dataset"]))
+    inputs = list(dict.fromkeys(table["input"]))
+    colours = {g: _ABLATION_COLOURS[i % len(_ABLATION_COLOURS)] for i, g in enumerate(inputs)}
+    n = len(datasets) + (overall is not None)
+    with plt.rc_context(_STYLE):
+        fig, axes = plt.subplots(1, n, figsize=(4.4 * n + 1.0, 0.5 * len(inputs) + 1.8), squeeze=False,
+                                 layout="constrained")
+        for ax, dataset in zip(axes[0], datasets):
+            part = table[table["dataset"] == dataset].sort_values("effect_um", na_position="first")
+            value = part["effect_percent"].to_numpy(dtype=float)
+            ax.barh(part["input"], np.nan_to_num(value), color=[colours[g] for g in part["input"]])
+            for y, (v, um) in enumerate(zip(value, part["effect_um"].to_numpy(dtype=float))):
+                ax.text(np.nan_to_num(v), y, f" {v:.0f}% ({um:.2f} \u00b5m)" if np.isfinite(v) else " n/a",
+                        va="center", fontsize=7)
+            ax.set_title(dataset, fontsize=8.5)
+            ax.set_xlabel("mean depth spread (% of full)", fontsize=8)
+            ax.margins(x=0.45)
+        if overall is not None:
+            ax = axes[0][-1]
+            part = overall.sort_values("mean_effect_percent", na_position="first")
+            value = part["mean_effect_percent"].to_numpy(dtype=float)
+            ax.barh(part.index, np.nan_to_num(value), color=[colours.get(g, "k") for g in part.index])
+            for y, v in enumerate(value):
+                ax.text(np.nan_to_num(v), y, f" {v:.0f}%" if np.isfinite(v) else " n/a", va="center", fontsize=7)
+            ax.set_title("mean over the datasets", fontsize=8.5, fontweight="bold")
+            ax.set_xlabel("mean depth spread (% of full)", fontsize=8)
+            ax.margins(x=0.3)
+        fig.suptitle("Sensitivity of the depth to the uncertain inputs: spread across each input's variants, "
+                     "mean over fluences", fontsize=10)
+    return fig
+
+
+# --------------------------------------------------------------------------
+# speed/accuracy and stability reports (issue #5; sphablate.convergence)
+# --------------------------------------------------------------------------
+
+
+def _setting_label(h, dt, reduce):
+    return f"h/dx {h:g}, dt<= {dt:g} s" + ("" if reduce else ", unreduced")
+
+
+def convergence_figure(results: xr.Dataset):
+    """Depth against spacing per scene and setting, with the Richardson depth of each sequence.
+
+    ``results`` is ``speed_accuracy.nc``. The Richardson depth (at dx = 0) is drawn with its
+    GCI as an error bar where the sequence converges monotonically; otherwise the panel
+    says the sequence is not monotone and no order is claimed.
+    """
+    scenes = [str(s) for s in results.scene_name.values]
+    with plt.rc_context(_STYLE):
+        fig, axes = plt.subplots(1, len(scenes), figsize=(4.6 * len(scenes), 3.9), squeeze=False)
+        for ax, scene in zip(axes[0], scenes):
+            sel = np.flatnonzero(results.scene.values == scene)
+            settings = list(dict.fromkeys((float(results.smoothing_length_ratio[i]), float(results.max_time_step_s[i]),
+                                           int(results["reduce"][i])) for i in sel))
+            notes = []
+            for k, setting in enumerate(settings):
+                idx = [i for i in sel if (float(results.smoothing_length_ratio[i]), float(results.max_time_step_s[i]),
+                                          int(results["reduce"][i])) == setting]
+                idx.sort(key=lambda i: float(results.spacing_um[i]))
+                colour = f"C{k % 10}"
+                match = []
+                if "sequence" in results.dims:
+                    match = [j for j in range(results.sizes["sequence"])
+                             if str(results.sequence_scene[j].values) == scene
+                             and (float(results.sequence_smoothing_length_ratio[j]),
+                                  float(results.sequence_max_time_step_s[j]), int(results.sequence_reduce[j])) == setting]
+                tag = ""
+                for j in match:
+                    ext, err = float(results.extrapolated_depth[j]), float(results.extrapolation_error[j])
+                    if np.isfinite(ext):
+                        ax.errorbar([0.0], [ext], yerr=[err], fmt="*", color=colour, ms=9, capsize=3)
+                        tag = f": p = {float(results.observed_order[j]):.2f}" + (
+                            "" if int(results.sequence_asymptotic[j]) else " (not asymptotic)")
+                    else:
+                        tag = f": {results.sequence_status[j].values}, no order"
+                ax.plot(results.spacing_um.values[idx], results.depth.values[idx], "o-", color=colour, ms=4,
+                        label=_setting_label(*setting) + tag)
+            i = list(results.scene_name.values).index(scene)
+            ref = float(results.scene_reference_depth[i])
+            if np.isfinite(ref):
+                tol = float(results.attrs.get("tolerance", 0.02))
+                ax.axhspan(ref * (1 - tol), ref * (1 + tol), color="0.85", zorder=0,
+                           label=f"reference +/- {100 * tol:g} % ({results.scene_reference_kind[i].values})")
+            ax.set_xlim(left=-0.02)
+            ax.set_xlabel("particle spacing dx [um]")
+            ax.set_ylabel("ablation depth [um]")
+            ax.set_title(f"{scene}, {float(results.fluence_J_cm2[sel[0]]):g} J/cm2\nstar: Richardson depth +/- GCI; "
+                         f"base: {results.scene_status[i].values}", fontsize=8.5)
+            ax.legend(fontsize=6.5, loc="best")
+        fig.tight_layout()
+    return fig
+
+
+def pareto_figure(results: xr.Dataset):
+    """|Depth error| against cost per scene: every point, the Pareto front, the recommended point.
+
+    Top row: solver wall time (noisy on a loaded machine); bottom row: neighbour pairs x steps,
+    the machine-independent cost. The Pareto front (dashed) is of the wall time.
+    """
+    scenes = [str(s) for s in results.scene_name.values]
+    markers = {1.2: "v", 1.5: "o", 2.0: "^"}
+    colours = {0.4: "C0", 0.3: "C4", 0.2: "C1", 0.1: "C2", 0.05: "C3"}
+    with plt.rc_context(_STYLE):
+        fig, axes = plt.subplots(2, len(scenes), figsize=(4.8 * len(scenes), 7.4), squeeze=False)
+        for col, scene in enumerate(scenes):
+            sel = np.flatnonzero(results.scene.values == scene)
+            err = 100 * np.abs(results.relative_error.values[sel])
+            floor = max(np.nanmin(err[err > 0]) / 3 if np.any(err > 0) else 1e-3, 1e-4)
+            shown = np.where(err > 0, err, floor)
+            j = list(results.scene_name.values).index(scene)
+            pick = int(results.scene_recommended_point[j])
+            tol = 100 * float(results.attrs.get("tolerance", 0.02))
+            for row, (name, label) in enumerate((("wall_time_s", "solver wall time [s] (loaded machine)"),
+                                                 ("pair_steps", "neighbour pairs x steps"))):
+                ax = axes[row, col]
+                cost = results[name].values[sel]
+                for k, i in enumerate(sel):
+                    c = colours.get(round(float(results.spacing_um[i]), 3), "C5")
+                    ax.scatter(cost[k], shown[k], s=36, marker=markers.get(float(results.smoothing_length_ratio[i]), "s"),
+                               facecolors="none" if not int(results["reduce"][i]) else c, edgecolors=c,
+                               alpha=0.45 if float(results.max_time_step_s[i]) > 5e-12 else 0.95)
+                if row == 0:
+                    front = results.front.values[sel] == 1
+                    order = np.argsort(cost[front])
+                    ax.plot(cost[front][order], shown[front][order], "k--", lw=1, label="Pareto front")
+                if pick >= 0:
+                    k = list(sel).index(pick)
+                    ax.scatter(cost[k], shown[k], marker="*", s=220, color="gold", edgecolors="k", zorder=5,
+                               label="recommended")
+                ax.axhline(tol, color="tab:red", lw=1, ls=":", label=f"{tol:g} % of the reference")
+                if row == 0 and col == 0:
+                    for dx in sorted({round(float(x), 3) for x in results.spacing_um.values}, reverse=True):
+                        ax.scatter([], [], color=colours.get(dx, "C5"), label=f"dx {dx:g} um")
+                    for h, m in markers.items():
+                        ax.scatter([], [], marker=m, color="0.4", label=f"h/dx {h:g}")
+                    ax.scatter([], [], facecolors="none", edgecolors="0.4", label="unreduced (open)")
+                    ax.scatter([], [], color="0.4", alpha=0.4, label="larger max dt (faint)")
+                ax.set_xscale("log")
+                ax.set_yscale("log")
+                ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+                ax.set_xlabel(label)
+                ax.set_ylabel("|depth - reference| / reference [%]")
+                ax.legend(fontsize=6, loc="best")
+            axes[0, col].set_title(f"{scene}\n({results.scene_reference_kind[j].values} reference; exact 0 drawn at the bottom)",
+                                   fontsize=8.5)
+        fig.tight_layout()
+    return fig
+
+
+def stability_checks_figure(table):
+    """Per stability run: |energy audit error| and the highest target temperature over Tc."""
+    with plt.rc_context(_STYLE):
+        fig, (a1, a2, a3) = plt.subplots(1, 3, figsize=(15, 4.4))
+        x = np.arange(len(table))
+        labels = [f"{s} {f:g}" for s, f in zip(table["sweep"], table["fluence_J_cm2"])]
+        err = np.abs(table["energy_balance_error"].to_numpy(float))
+        a1.bar(x, np.maximum(err, 1e-18), color=["tab:green" if ok else "tab:red" for ok in table["audit_ok"]])
+        a1.axhline(1e-9, color="tab:red", ls="--", lw=1, label="tolerance 1e-9")
+        a1.set_yscale("log")
+        a1.set_ylabel("|energy_balance_error|")
+        ratio_end = table["max_T_target_K"].to_numpy(float) / table["Tc_K"].to_numpy(float)
+        ratio_peak = table["peak_surface_T_K"].to_numpy(float) / table["Tc_K"].to_numpy(float)
+        a2.bar(x - 0.2, ratio_peak, 0.4, label="peak surface T (run)", color="tab:orange")
+        a2.bar(x + 0.2, ratio_end, 0.4, label="max T in target (end)", color="tab:blue")
+        limit = (table["T_limit_K"] / table["Tc_K"]).to_numpy(float)
+        a2.plot(x, limit, "r_", ms=12, mew=2, label="Tc + step tolerance")
+        a2.axhline(0.91, color="0.3", ls=":", lw=1, label="0.91 Tc (ejection)")
+        a2.set_ylabel("T / Tc")
+        a2.set_ylim(0, 1.1)
+        for sweep, group in table.groupby("sweep", sort=False):
+            a3.plot(group["fluence_J_cm2"], group["depth_um"], "o-", ms=4, label=sweep)
+        a3.set_xscale("log")
+        a3.set_xlabel("fluence [J/cm2]")
+        a3.set_ylabel("ablation depth [um]")
+        a3.set_title("depth along each sweep (must not decrease)", fontsize=9)
+        for ax in (a1, a2):
+            ax.set_xticks(x)
+            ax.set_xticklabels(labels, rotation=90, fontsize=6)
+            ax.legend(fontsize=7)
+        a3.legend(fontsize=5.5, ncol=2)
+        fig.tight_layout()
+    return fig
+
+
+def stability_cost_figure(table):
+    """Steps and wall time of the diffusion-limited runs against spacing, with and without k = 2000."""
+    with plt.rc_context(_STYLE):
+        fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
+        for role, style, label in (("diffusion", "o-", "dielectric transition (k = 2000 above 0.8 Tc)"),
+                                   ("diffusion_reference", "s--", "no dielectric transition")):
+            for dim in sorted(set(table.loc[table["role"] == role, "dimension"])):
+                g = table[(table["role"] == role) & (table["dimension"] == dim)]
+                dx = g["sweep"].str.extract(r"_(\d+p\d+)um")[0].str.replace("p", ".").astype(float)
+                order = np.argsort(dx.to_numpy())
+                a1.plot(dx.to_numpy()[order], g["steps"].to_numpy()[order], style, label=f"{dim}D, {label}")
+                a2.plot(dx.to_numpy()[order], g["wall_time_s"].to_numpy()[order], style, label=f"{dim}D, {label}")
+        g = table[table["role"] == "diffusion"]
+        if len(g):
+            a1.axhline(int(g["floor_steps"].iloc[0]), color="0.4", ls=":", label="end time / max time step")
+        for ax in (a1, a2):
+            ax.set_xscale("log")
+            ax.set_yscale("log")
+            ax.set_xlabel("spacing dx [um]")
+            ax.legend(fontsize=7)
+        a1.set_ylabel("time steps")
+        a2.set_ylabel("solver wall time [s] (machine under load)")
+        fig.suptitle("explicit conduction cost: 515 nm, 10 ns, 25 J/cm2", fontsize=10)
+        fig.tight_layout()
     return fig

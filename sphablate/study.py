@@ -29,6 +29,7 @@ The study also runs one "evolution" scene (Figs 5-6): variant ``evolution``.
 from __future__ import annotations
 
 import copy
+import json
 import math
 import re
 from dataclasses import dataclass, field
@@ -44,6 +45,9 @@ from sphablate.scene import Scene
 __all__ = [
     "EVOLUTION", "FLUENCE_DECIMALS", "Plan", "Run", "StudyError", "collect_depths",
     "condition_id", "fluence_grid", "fluence_tag", "make_plan", "parse_fluence_tag",
+    "ablation_fluences", "make_ablation_plan",
+    "run_mem_mb", "run_particles", "run_runtime_min", "run_steps",
+    "make_speed_accuracy_plan", "make_stability_plan", "speed_accuracy_variant",
 ]
 
 FLUENCE_DECIMALS = 3
@@ -486,3 +490,376 @@ def _yaml_scene(text: str) -> Any:
     from sphablate.scene import load_yaml
 
     return load_yaml(text)
+
+
+# --------------------------------------------------------------------------
+# the ablation study (issue #6): variants x datasets x fluences, sharing runs
+# --------------------------------------------------------------------------
+
+
+def _normalised_scene(scene: dict, material_cache: dict) -> dict:
+    """``scene`` with the ``material_parameters`` that equal the material's own value dropped.
+
+    A variant such as ``Tc_6700`` (``critical_temperature_K: 6700`` on a material whose T_c is
+    6700 K) then resolves to the full model's scene and shares its runs. The overrides kept
+    are checked when the scene is validated.
+    """
+    from sphablate import materials
+    from sphablate.materials.schema import MaterialError
+
+    overrides = scene.get("material_parameters") or {}
+    if not overrides:
+        return scene
+    name = scene.get("material", "aluminium")
+    try:
+        if name not in material_cache:
+            material_cache[name] = materials.load(name).parameters
+    except MaterialError as exc:
+        raise StudyError(f"material {name!r}: {exc}") from None
+    own = material_cache[name]
+    kept = {}
+    for key, value in overrides.items():
+        default = own.get(key)
+        same = value == default or (isinstance(value, (int, float)) and not isinstance(value, bool)
+                                    and isinstance(default, (int, float)) and float(value) == float(default))
+        if not same:
+            kept[key] = value
+    return _merge({k: v for k, v in scene.items() if k != "material_parameters"},
+                  {"material_parameters": kept}) if kept != overrides else scene
+
+
+def ablation_fluences(card: Card, n: int, measured=(), include_measured: bool = True,
+                      extra=()) -> list[float]:
+    """The ablation study's fluences of a dataset: :func:`fluence_grid` plus ``extra`` [J/cm2].
+
+    With the study's own ``fluence_points`` the grid equals the main study's, so the runs
+    of the variants the main study also runs (``full``, ``no_evaporation``) are shared.
+    """
+    grid = fluence_grid(card, n, measured, include_measured)
+    return sorted({*grid, *(round(float(f), FLUENCE_DECIMALS) for f in extra)})
+
+
+def make_ablation_plan(config: dict, plan: Plan | None = None, basedir: str | Path = ".") -> Plan | None:
+    """Expand the ``ablation:`` section of a study config into a :class:`Plan` of its own.
+
+    Every selected variant (``ablation.variants``, names from ``variants:``) runs on every
+    selected dataset (``ablation.datasets``: ``all`` or ids) at ``ablation.fluence_points``
+    fluences over the card's range, plus ``ablation.extra_fluences[<dataset>]`` and (with
+    ``include_measured_fluences``) the measured ones. Scenes merge exactly as in
+    :func:`make_plan` (same condition names, same dataset ``options.scene``), so a run whose
+    scene the main study already has is the same file. A run whose resolved scene equals
+    another run's at the same condition and fluence (e.g. ``Tc_6700`` = ``full`` when the
+    material's T_c is 6700 K, see :func:`_normalised_scene`) is not simulated twice: its
+    entry points at the existing run.
+
+    Parameters
+    ----------
+    config : dict
+        The (schema-validated) study config.
+    plan : Plan, optional
+        The main study's plan (:func:`make_plan`); made from ``config`` if not given.
+    basedir : path
+        Directory that ``datasets_dir`` is relative to.
+
+    Returns
+    -------
+    Plan or None
+        ``None`` when the config has no ``ablation`` section. Otherwise a Plan whose
+        ``runs`` holds every run its ``entries`` use (shared ones included), ``variants``
+        the ablation variants in their configured order, and ``config`` the study config.
+        :attr:`Plan.run_paths` lists the ablation's runs; use it as the input of the
+        collection (:func:`collect_depths` works on it unchanged).
+
+    Raises
+    ------
+    StudyError
+        Unknown variant or dataset, an ablation without ``full``, an invalid scene or
+        material parameter.
+    """
+    section = config.get("ablation")
+    if not section:
+        return None
+    plan = plan or make_plan(config, basedir)
+    all_cards = load_cards(Path(basedir) / config["datasets_dir"])
+    variants_cfg = config["variants"]
+    names = list(section.get("variants") or list(variants_cfg))
+    unknown = [v for v in names if v not in variants_cfg]
+    if unknown:
+        raise StudyError(f"ablation.variants: unknown variant(s) {', '.join(unknown)} "
+                         f"(variants: {', '.join(variants_cfg)})")
+    if "full" not in names:
+        raise StudyError("ablation.variants must include 'full' (every change is measured against it)")
+    names = ["full", *[v for v in names if v != "full"]]
+    ids = _selected_ids({"datasets": {"select": section.get("datasets", "all")},
+                         "datasets_dir": config["datasets_dir"]}, all_cards)
+    extra = section.get("extra_fluences") or {}
+    # (entries for datasets outside ablation.datasets are ignored: a --configfile is merged
+    # over config/config.yaml key by key, so the paper's entries may reach a smaller study)
+    unknown = [d for d in extra if d not in all_cards]
+    if unknown:
+        raise StudyError(f"ablation.extra_fluences: no card for {', '.join(unknown)}")
+    for group, members in (section.get("sensitivity") or {}).items():
+        missing = [v for v in members if v not in names]
+        if missing:
+            raise StudyError(f"ablation.sensitivity.{group}: variants not in ablation.variants: "
+                             f"{', '.join(missing)}")
+    options = config["datasets"].get("options") or {}
+    common = _undot(config.get("scene") or {})
+    resolution = _undot(config.get("resolution") or {})
+    n_points = section.get("fluence_points", config["fluence_points"])
+    include_measured = config.get("include_measured_fluences", True)
+
+    runs = dict(plan.runs)
+    by_scene = {}
+    for key, run in runs.items():
+        by_scene.setdefault((run.condition, run.tag, json.dumps(run.scene, sort_keys=True)), key)
+    material_cache: dict = {}
+    entries, pairs, used = [], [], set()
+    for dataset in ids:
+        card = all_cards[dataset]
+        own_scene = _undot((options.get(dataset) or {}).get("scene") or {})
+        condition = condition_id(card, own_scene)
+        laser = {"wavelength_nm": card.wavelength_nm, "pulse_duration_ns": card.pulse_duration_ns}
+        if card.solid_reflectivity is not None:
+            laser["solid_reflectivity"] = card.solid_reflectivity
+        base = _merge(_merge(_merge(common, {"laser": laser}), resolution), own_scene)
+        grid = ablation_fluences(card, n_points, card.points()["fluence_J_cm2"].tolist(),
+                                 include_measured, extra.get(dataset, ()))
+        for variant in names:
+            pairs.append((dataset, variant))
+            scene_v = _normalised_scene(_merge(base, _undot(variants_cfg[variant] or {})), material_cache)
+            # validated once per (dataset, variant): the fluences differ only in laser.fluence_J_cm2
+            # (positive floats from the grid), and a validation costs a material load
+            valid, dimension = _validated(_merge(scene_v, {"laser": {"fluence_J_cm2": grid[0]}}),
+                                          f"ablation: dataset {dataset}, variant {variant}")
+            for fluence in grid:
+                what = f"ablation: dataset {dataset}, variant {variant}, {fluence:g} J/cm2"
+                data = _merge(valid, {"laser": {"fluence_J_cm2": float(fluence)}})
+                run = Run(condition, variant, fluence, data, dimension)
+                index = (condition, run.tag, json.dumps(data, sort_keys=True))
+                key = by_scene.get(index)
+                if key is None:
+                    previous = runs.get(run.key)
+                    if previous is not None and previous.scene != data:
+                        raise StudyError(f"{what}: run {run.path()} would have two different scenes")
+                    key = run.key
+                    runs[key] = run
+                    by_scene[index] = key
+                used.add(key)
+                entries.append({"dataset": dataset, "variant": variant, "fluence": fluence, "run": key})
+    runs = {key: run for key, run in runs.items() if key in used}
+    return Plan(plan.study, {i: all_cards[i] for i in ids}, runs, entries, pairs, names,
+                plan.evolution, [], config)
+
+
+# --------------------------------------------------------------------------
+# cluster resources of one run (rule simulate: mem_mb, runtime)
+# --------------------------------------------------------------------------
+
+#: resident memory of ``sphablate run`` before any particle: interpreter, numpy, xarray, numba [MB]
+RUN_BASELINE_MB = 300
+#: two Snakemake processes wrap each job on a cluster (batch script and job step) [MB]
+JOB_WRAPPER_MB = 500
+#: per particle: state arrays, neighbour pairs (~40 per particle in 3D), work arrays [bytes]
+BYTES_PER_PARTICLE = 2000
+#: per particle and snapshot: 6 float64 fields, ~3 copies (solver, dataset, netCDF write) [bytes]
+BYTES_PER_PARTICLE_SNAPSHOT = 6 * 8 * 3
+#: wall time per particle and step on one thread, generous (measured 0.4-1.8 us) [s]
+SECONDS_PER_PARTICLE_STEP = 2.0e-6
+#: start-up, cache load, a first compilation of the kernels by numba_warmup.sh [s]
+RUN_FIXED_SECONDS = 120
+#: steps beyond end time / max time step: temperature- and mass-limited steps (seen: <= 1600)
+EXTRA_STEPS = 2000
+
+
+def run_particles(scene: dict) -> int:
+    """Particles of a run's box (boundary layers included): an upper bound of what it simulates.
+
+    ``scene`` is a run's scene as a nested dict (``Run.scene``); the solver may reduce the box
+    (mirror symmetry, untouched depth), never enlarge it.
+    """
+    nx, ny, nz = Scene.from_dict(scene).lattice_shape
+    return int(nx * ny * nz)
+
+
+def run_steps(scene: dict) -> int:
+    """Upper estimate of a run's time steps: twice end time / max step, plus :data:`EXTRA_STEPS`."""
+    s = Scene.from_dict(scene)
+    max_dt = s.get("numerics.max_time_step_s")
+    return int(math.ceil(round(2 * s.end_time_s / max_dt, 6))) + EXTRA_STEPS
+
+
+def run_mem_mb(scene: dict) -> int:
+    """Memory [MB] to request for one run, rounded up to 100 MB.
+
+    :data:`RUN_BASELINE_MB` + :data:`JOB_WRAPPER_MB` + particles x :data:`BYTES_PER_PARTICLE`
+    + particles x snapshots x :data:`BYTES_PER_PARTICLE_SNAPSHOT`. The 3D paper box (29,952
+    particles) asks for 900 MB; measured peak RSS of ``sphablate run`` is ~210 MB.
+    """
+    n = run_particles(scene)
+    snapshots = len(Scene.from_dict(scene).get("output.snapshot_times_ns") or [])
+    mb = RUN_BASELINE_MB + JOB_WRAPPER_MB + (n * BYTES_PER_PARTICLE + n * snapshots * BYTES_PER_PARTICLE_SNAPSHOT) / 1e6
+    return int(math.ceil(mb / 100) * 100)
+
+
+def run_runtime_min(scene: dict, threads: int = 1) -> int:
+    """Wall-time limit [min] to request for one run: 1.5 x the estimate, at least 10 minutes.
+
+    estimate = :data:`RUN_FIXED_SECONDS` + particles x steps x :data:`SECONDS_PER_PARTICLE_STEP`
+    / threads, with steps from :func:`run_steps`. The 3D paper box at 35 ns asks for 15 minutes
+    (measured: ~2 min on 2 threads).
+    """
+    seconds = RUN_FIXED_SECONDS + run_particles(scene) * run_steps(scene) * SECONDS_PER_PARTICLE_STEP / max(1, int(threads))
+    return max(10, int(math.ceil(1.5 * seconds / 60)))
+
+
+# --------------------------------------------------------------------------
+# the speed/accuracy sweep and the stability corners (issue #5; docs/speed_accuracy.md)
+# --------------------------------------------------------------------------
+
+SPEED_ACCURACY_PREFIX = "sa"
+STABILITY_VARIANT = "stability"
+
+
+def _is_multiple(length: float, dx: float) -> bool:
+    n = length / dx
+    return abs(n - round(n)) < 1e-6 and round(n) >= 1
+
+
+def speed_accuracy_variant(spacing: float, h_over_dx: float, max_dt: float, reduce: bool) -> str:
+    """Wildcard-safe variant name of one sweep point, e.g. ``sa_dx0p2_h1p5_dt5em12_r1``."""
+    return (f"{SPEED_ACCURACY_PREFIX}_dx{_number_tag(spacing)}_h{_number_tag(h_over_dx)}"
+            f"_dt{_number_tag(max_dt)}_r{int(bool(reduce))}")
+
+
+def make_speed_accuracy_plan(config: dict, plan: Plan | None = None, basedir: str | Path = ".") -> Plan | None:
+    """Expand the ``speed_accuracy:`` section into a :class:`Plan` (None without the section).
+
+    Per scene (``speed_accuracy.scenes``: a dataset id and a fluence), every spacing of
+    ``spacings_um`` (or the scene's own ``spacings_um``) is run with the ``base`` setting
+    (``smoothing_length_ratio``, ``max_time_step_s``, ``reduce``) and, one setting at a time,
+    with every value of ``sweeps.<setting>`` (at the spacings of
+    ``sweep_spacings_um.<setting>`` when given, for cost). The geometry is the same at
+    every spacing: ``domain.size_um`` and the sink thickness ``boundary_um`` must be
+    multiples of each spacing (``boundary_layers = boundary_um / spacing``); a spacing that
+    does not divide them is refused (StudyError), never silently re-shaped.
+
+    The scene of a point is ``config.scene`` <- card laser <- dataset ``options.scene`` <-
+    ``speed_accuracy.scene`` <- the point's domain and numerics <- its fluence. Runs go to
+    ``runs/<condition>/sa_dx.._h.._dt.._r<0|1>/<F-tag>.nc``. ``entries`` hold per point:
+    ``scene`` (the scene's name), ``dataset``, ``fluence``, ``spacing_um``,
+    ``smoothing_length_ratio``, ``max_time_step_s``, ``reduce``, ``run``.
+    """
+    section = config.get("speed_accuracy")
+    if not section:
+        return None
+    plan = plan or make_plan(config, basedir)
+    all_cards = load_cards(Path(basedir) / config["datasets_dir"])
+    options = config["datasets"].get("options") or {}
+    common = _undot(config.get("scene") or {})
+    extra_scene = _undot(section.get("scene") or {})
+    domain = dict(section.get("domain") or {})
+    size = list(domain.get("size_um", [4.8, 4.8, 10.4]))
+    boundary_um = float(section.get("boundary_um", 0.4))
+    base = {"smoothing_length_ratio": 1.5, "max_time_step_s": 5.0e-12, "reduce": True, **(section.get("base") or {})}
+    sweeps = section.get("sweeps") or {}
+    sweep_spacings = section.get("sweep_spacings_um") or {}
+    unknown = [k for k in [*sweeps, *sweep_spacings] if k not in base]
+    if unknown:
+        raise StudyError(f"speed_accuracy.sweeps: unknown setting(s) {', '.join(unknown)} (settings: {', '.join(base)})")
+    runs: dict = {}
+    entries = []
+    names = []
+    for item in section["scenes"]:
+        dataset = item["dataset"]
+        if dataset not in all_cards:
+            raise StudyError(f"speed_accuracy.scenes: no card for {dataset}")
+        card = all_cards[dataset]
+        name = item.get("name") or dataset
+        _check_name("speed_accuracy scene", name)
+        if name in names:
+            raise StudyError(f"speed_accuracy.scenes: duplicate name {name!r}")
+        names.append(name)
+        own_scene = _undot((options.get(dataset) or {}).get("scene") or {})
+        condition = condition_id(card, own_scene)
+        laser = {"wavelength_nm": card.wavelength_nm, "pulse_duration_ns": card.pulse_duration_ns}
+        if card.solid_reflectivity is not None:
+            laser["solid_reflectivity"] = card.solid_reflectivity
+        fluence = round(float(item["fluence_J_cm2"]), FLUENCE_DECIMALS)
+        scene0 = _merge(_merge(_merge(_merge(common, {"laser": laser}), own_scene), extra_scene),
+                        _undot(item.get("scene") or {}))
+        spacings = [float(s) for s in item.get("spacings_um", section["spacings_um"])]
+        for dx in spacings:
+            bad = [x for x in [*size, boundary_um] if not _is_multiple(x, dx)]
+            if bad:
+                raise StudyError(f"speed_accuracy, scene {name}: spacing {dx:g} um does not divide "
+                                 f"{', '.join(f'{b:g}' for b in bad)} um (domain.size_um / boundary_um): the geometry "
+                                 "would differ between spacings; drop the spacing or change the box")
+        points = [(dx, dict(base)) for dx in spacings]
+        for key, values in sweeps.items():
+            at = [float(s) for s in sweep_spacings.get(key, spacings)]
+            for value in values:
+                points += [(dx, {**base, key: value}) for dx in spacings if any(abs(dx - s) < 1e-9 for s in at)]
+        seen = set()
+        for dx, setting in points:
+            ident = (dx, float(setting["smoothing_length_ratio"]), float(setting["max_time_step_s"]), bool(setting["reduce"]))
+            if ident in seen:
+                continue
+            seen.add(ident)
+            variant = speed_accuracy_variant(*ident)
+            scene = _merge(scene0, {
+                "domain": {**domain, "size_um": size, "spacing_um": dx,
+                           "boundary_layers": int(round(boundary_um / dx)),
+                           "smoothing_length_ratio": ident[1]},
+                "numerics": {"max_time_step_s": ident[2], "reduce": ident[3]},
+                "laser": {"fluence_J_cm2": fluence}})
+            data, dimension = _validated(scene, f"speed_accuracy, scene {name}, {variant}")
+            run = Run(condition, variant, fluence, data, dimension)
+            previous = runs.get(run.key)
+            if previous is not None and previous.scene != data:
+                raise StudyError(f"speed_accuracy, scene {name}: run {run.path()} would have two different scenes "
+                                 "(two scenes on one dataset's laser at one fluence with different overrides)")
+            runs[run.key] = run
+            entries.append({"scene": name, "dataset": dataset, "fluence": fluence, "spacing_um": dx,
+                            "smoothing_length_ratio": ident[1], "max_time_step_s": ident[2],
+                            "reduce": ident[3], "run": run.key})
+    return Plan(plan.study, {d: all_cards[d] for d in dict.fromkeys(e["dataset"] for e in entries)}, runs,
+                entries, [], [], plan.evolution, [], config)
+
+
+def make_stability_plan(config: dict, plan: Plan | None = None, basedir: str | Path = ".") -> Plan | None:
+    """Expand the ``stability:`` section into a :class:`Plan` (None without the section).
+
+    Each sweep (``stability.sweeps``: ``name``, ``scene`` overrides, ``fluences_J_cm2``,
+    optional ``expect_zero_depth`` and ``role``) runs its scene (``config.scene`` <- sweep
+    scene) at each fluence, with a full particle snapshot at the end time added (the
+    checks read the final states and temperatures). Runs go to
+    ``runs/<sweep name>/stability/<F-tag>.nc``; ``entries`` hold ``sweep``, ``fluence``,
+    ``expect_zero_depth``, ``role`` and ``run``.
+    """
+    section = config.get("stability")
+    if not section:
+        return None
+    plan = plan or make_plan(config, basedir)
+    common = _undot(config.get("scene") or {})
+    runs: dict = {}
+    entries = []
+    seen = set()
+    for sweep in section["sweeps"]:
+        name = sweep["name"]
+        if not re.match(r"^[A-Za-z0-9][A-Za-z0-9_]*$", name) or name in seen:
+            raise StudyError(f"stability.sweeps: name {name!r} must be unique, letters, digits and _ only")
+        seen.add(name)
+        scene0 = _merge(common, _undot(sweep.get("scene") or {}))
+        for fluence in sorted({round(float(f), FLUENCE_DECIMALS) for f in sweep["fluences_J_cm2"]}):
+            scene = _merge(scene0, {"laser": {"fluence_J_cm2": fluence}})
+            data, dimension = _validated(scene, f"stability sweep {name}, {fluence:g} J/cm2")
+            end_ns = data["numerics"]["end_time_ns"] or data["laser"]["pulse_duration_ns"]
+            # one snapshot at the end time (<= end time by construction: the scene stays valid)
+            data = _merge(data, {"output": {"snapshot_times_ns": [float(end_ns)]}})
+            run = Run(name, STABILITY_VARIANT, fluence, data, dimension)
+            runs[run.key] = run
+            entries.append({"sweep": name, "fluence": fluence, "run": run.key,
+                            "expect_zero_depth": bool(sweep.get("expect_zero_depth", False)),
+                            "role": sweep.get("role", "")})
+    return Plan(plan.study, {}, runs, entries, [], [STABILITY_VARIANT], plan.evolution, [], config)

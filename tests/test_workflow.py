@@ -89,13 +89,15 @@ def test_paper_plan():
     assert sum(v == "no_evaporation" for _, v in variants) == 1
     for run in plan.runs.values():
         domain = run.scene["domain"]
-        assert (domain["dimension"], domain["size_um"], domain["spacing_um"]) == ("auto", [4.8, 4.8, 10.4], 0.2)  # the box, reduced by the solver
+        expected = (3 if run.variant == EVOLUTION else "auto", [4.8, 4.8, 10.4], 0.2)  # Figs 5-6: the whole box
+        assert (domain["dimension"], domain["size_um"], domain["spacing_um"]) == expected
     scene = plan.runs[("1064nm_35ns", "no_evaporation", "F46p500")].scene
     assert scene["physics"]["evaporation"] is False
     assert (scene["laser"]["wavelength_nm"], scene["laser"]["pulse_duration_ns"],
             scene["laser"]["fluence_J_cm2"]) == (1064, 35, 46.5)
     evo = plan.evolution
     assert (evo.variant, evo.tag) == (EVOLUTION, "F7p500")
+    assert evo.scene["numerics"]["reduce"] is False
     assert evo.scene["output"]["snapshot_times_ns"] == [4, 5, 6, 8, 10]
     assert evo.scene["output"]["probe_depths_um"][-1] == 0.8
     assert [f["name"] for f in plan.depth_figures] == ["fig07", "fig08", "fig09", "fig10"]

@@ -9,6 +9,8 @@ Built-in materials live in ``sphablate/materials/data/*.yaml``; see
 :mod:`sphablate.materials.schema` for the file format.
 """
 
+import copy
+import functools
 from pathlib import Path
 
 import yaml
@@ -44,10 +46,7 @@ def _read(name_or_path, relative_to=None):
         path = DATA_DIR / f"{name_or_path}.yaml"
     if not path.is_file():
         raise MaterialError(f"material = {str(name_or_path)!r}: no such file")
-    try:
-        doc = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as exc:
-        raise MaterialError(f"material file {path}: not valid YAML ({exc})") from None
+    doc = copy.deepcopy(_parse(str(path.resolve()), path.stat().st_mtime_ns))
     if not isinstance(doc, dict):
         raise MaterialError(f"material file {path}: must be a YAML mapping")
     if doc.get("format") != FORMAT:
@@ -62,6 +61,15 @@ def _read(name_or_path, relative_to=None):
     for section in ("parameters", "tables", "solid_optics"):
         merged[section] = {**base.get(section, {}), **doc.get(section, {})}
     return merged
+
+
+@functools.lru_cache(maxsize=64)
+def _parse(path, mtime_ns):
+    """The YAML of a material file, parsed once per file version (scene validation loads often)."""
+    try:
+        return yaml.safe_load(Path(path).read_text())
+    except yaml.YAMLError as exc:
+        raise MaterialError(f"material file {path}: not valid YAML ({exc})") from None
 
 
 def load(name_or_path, overrides=None):

@@ -5,18 +5,29 @@ import os
 
 from snakemake.utils import validate
 
-from sphablate.study import EVOLUTION, make_plan
+from sphablate import study as _study
+from sphablate import convergence as _convergence
+
+from sphablate.study import EVOLUTION, make_ablation_plan, make_plan
 
 
 validate(config, schema="../schemas/config.schema.yaml")
 
 # The study expanded into runs (sphablate.study.make_plan reads the dataset cards and points).
 PLAN = make_plan(config)
+# The ablation study (config: ablation; target ablation_study): its own entries over runs named
+# like the main study's (shared where the scene is identical); None without an ablation section.
+ABLATION = make_ablation_plan(config, PLAN)
+# The speed/accuracy sweep and the stability corners (issue #5; config: speed_accuracy,
+# stability; rules speed_accuracy, stability): None without their config section.
+SPEED_ACCURACY = _study.make_speed_accuracy_plan(config, PLAN)
+STABILITY = _study.make_stability_plan(config, PLAN)
 STUDY = PLAN.study
 RESULTS = f"results/{STUDY}"
 REPORTS = f"reports/{STUDY}"
-# One numba cache for every job, so compilation is paid once (absolute: jobs may run elsewhere).
-NUMBA_CACHE = os.path.abspath(config.get("numba_cache_dir", ".numba_cache"))
+# One numba cache for every job, so compilation is paid once; relative to the working
+# directory, which local and cluster jobs share (no absolute path: the clone may move).
+NUMBA_CACHE = config.get("numba_cache_dir", ".numba_cache")
 _THREADS = {"1d": 1, "2d": 2, "3d": 2, **(config.get("threads") or {})}
 THREADS = {int(key[0]): value for key, value in _THREADS.items()}
 
@@ -34,8 +45,32 @@ DEPTH_FIGURES = {f"{fig['name']}_depth_vs_fluence": fig for fig in PLAN.depth_fi
 
 
 def run_of(wildcards):
-    """The sphablate.study.Run behind a run's wildcards."""
-    return PLAN.runs[(wildcards.condition, wildcards.variant, wildcards.tag)]
+    """The sphablate.study.Run behind a run's wildcards (main, ablation, speed_accuracy or stability plan)."""
+    key = (wildcards.condition, wildcards.variant, wildcards.tag)
+    for plan in (PLAN, ABLATION, SPEED_ACCURACY, STABILITY):
+        if plan is not None and key in plan.runs:
+            return plan.runs[key]
+    raise KeyError(f"no run {key} in the study, ablation, speed_accuracy or stability plans")
+
+
+def extra_plan(name):
+    """The speed_accuracy or stability plan (their rules need the config section)."""
+    plan = {"speed_accuracy": SPEED_ACCURACY, "stability": STABILITY}[name]
+    if plan is None:
+        raise ValueError(f"config has no '{name}:' section (see config/config.yaml, docs/speed_accuracy.md)")
+    return plan
+
+
+def plan_run_files(plan):
+    """Run key -> netCDF path of every run of a plan (the collection functions' run_files)."""
+    return {key: run.path(RESULTS) for key, run in plan.runs.items()}
+
+
+def ablation_section():
+    """The config's ablation section (the ablation targets need one)."""
+    if ABLATION is None:
+        raise ValueError("config has no 'ablation:' section (see config/config.yaml and docs/ablation.md)")
+    return config["ablation"]
 
 
 def run_dimension(wildcards):
@@ -50,10 +85,15 @@ def run_threads(wildcards):
 
 
 def run_runtime_min(wildcards):
-    """A generous runtime estimate [min] for cluster executors (3D paper scenes ~1-4 min)."""
-    run = run_of(wildcards)
-    pulse = run.scene["laser"]["pulse_duration_ns"]
-    return int(10 + (20 if run_dimension(wildcards) == 3 else 2) * max(pulse, 10) / 10)
+    """Runtime [min] requested for a run: from its particles, simulated time and threads
+    (sphablate.study.run_runtime_min; 10 min for the quick scenes, 10-15 min for the paper box)."""
+    return _study.run_runtime_min(run_of(wildcards).scene, run_threads(wildcards))
+
+
+def run_mem_mb(wildcards):
+    """Memory [MB] requested for a run: from its particles and snapshots
+    (sphablate.study.run_mem_mb; 900 MB for the paper box, wrapper processes included)."""
+    return _study.run_mem_mb(run_of(wildcards).scene)
 
 
 def all_figures():

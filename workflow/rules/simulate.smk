@@ -39,9 +39,12 @@ rule simulate:
     threads: run_threads
     # one retry, in case a run still lost a race writing the shared numba cache
     retries: 1
+    # requested from the scheduler on a cluster (workflow/profiles/slurm, docs/cluster.md):
+    # runtime and memory estimated from the scene, one CPU per numba thread
     resources:
         runtime=run_runtime_min,
-        mem_mb=2000,
+        mem_mb=run_mem_mb,
+        cpus_per_task=run_threads,
     shell:
         "(bash {params.warmup} {params.cache} && "
         "SPHABLATE_CACHE_DIR={params.cache} sphablate run {input.scene} -o {output} "

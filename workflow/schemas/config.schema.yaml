@@ -107,6 +107,140 @@ properties:
         name: {type: string, pattern: "^fig[0-9]{2}[A-Za-z0-9_-]*$"}
         datasets: {type: array, items: {type: string}, minItems: 1}
         title: {type: string}
+  ablation:
+    type: object
+    description: "the ablation study (snakemake ablation_study; docs/ablation.md): variants x datasets x fluences"
+    additionalProperties: false
+    properties:
+      variants:
+        type: array
+        items: {type: string}
+        minItems: 1
+        description: "variant names (from variants:) to run; must include full; default: every variant"
+      datasets:
+        description: "'all' (every dataset of the study) or a list of dataset ids"
+        oneOf:
+          - const: all
+          - type: array
+            items: {type: string}
+            minItems: 1
+      fluence_points:
+        type: integer
+        minimum: 1
+        description: "fluences per dataset over the card's range (ends included); default: the study's fluence_points (runs are then shared)"
+      extra_fluences:
+        type: object
+        description: "dataset id -> extra fluences [J/cm2] (e.g. to locate the C5 onset); ids outside ablation.datasets are ignored"
+        additionalProperties:
+          type: array
+          items: {type: number, exclusiveMinimum: 0}
+      sensitivity:
+        type: object
+        description: "uncertain input -> the variants spanning it; ranked by the spread of depth across them"
+        additionalProperties:
+          type: array
+          items: {type: string}
+          minItems: 2
+      claims:
+        type: object
+        description: "overrides of the claim tests' settings (sphablate.ablation.DEFAULT_CLAIMS), by claim C5 / C6 / C7"
+        additionalProperties: false
+        properties:
+          C5: {type: object}
+          C6: {type: object}
+          C7: {type: object}
+  speed_accuracy:
+    type: object
+    description: "the speed/accuracy sweep (snakemake speed_accuracy; docs/speed_accuracy.md)"
+    additionalProperties: false
+    required: [scenes, spacings_um]
+    properties:
+      scenes:
+        type: array
+        minItems: 1
+        description: "one representative scene per dataset: dataset id, fluence, optional name, scene overrides, own spacings_um"
+        items:
+          type: object
+          additionalProperties: false
+          required: [dataset, fluence_J_cm2]
+          properties:
+            dataset: {type: string}
+            fluence_J_cm2: {type: number, exclusiveMinimum: 0}
+            name: {type: string, pattern: "^[A-Za-z0-9][A-Za-z0-9_-]*$"}
+            scene: {type: object}
+            spacings_um: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 1}
+      domain:
+        type: object
+        description: "domain keys of every point (dimension, size_um); spacing, boundary_layers and h/dx come from the sweep"
+      scene:
+        type: object
+        description: "extra scene overrides of every point"
+      boundary_um:
+        type: number
+        exclusiveMinimum: 0
+        default: 0.4
+        description: "sink thickness [um], the same at every spacing (boundary_layers = boundary_um / spacing)"
+      spacings_um:
+        type: array
+        items: {type: number, exclusiveMinimum: 0}
+        minItems: 1
+        description: "spacings [um]; Richardson extrapolation uses the finest three with a constant ratio"
+      base:
+        type: object
+        additionalProperties: false
+        properties:
+          smoothing_length_ratio: {type: number, exclusiveMinimum: 1}
+          max_time_step_s: {type: number, exclusiveMinimum: 0}
+          reduce: {type: boolean}
+      sweeps:
+        type: object
+        additionalProperties: false
+        description: "setting -> values, each run at every spacing with the other settings at base"
+        properties:
+          smoothing_length_ratio: {type: array, items: {type: number, exclusiveMinimum: 1}}
+          max_time_step_s: {type: array, items: {type: number, exclusiveMinimum: 0}}
+          reduce: {type: array, items: {type: boolean}}
+      sweep_spacings_um:
+        type: object
+        additionalProperties: false
+        description: "setting -> the spacings its sweep runs at (default: every spacing)"
+        properties:
+          smoothing_length_ratio: {type: array, items: {type: number, exclusiveMinimum: 0}}
+          max_time_step_s: {type: array, items: {type: number, exclusiveMinimum: 0}}
+          reduce: {type: array, items: {type: number, exclusiveMinimum: 0}}
+      tolerance:
+        type: number
+        exclusiveMinimum: 0
+        default: 0.02
+        description: "recommendation: the cheapest point within this relative error of the reference depth"
+      cost:
+        enum: [pair_steps, wall_time_s]
+        default: pair_steps
+        description: "the cost the recommendation minimises: neighbour pairs x steps (deterministic) or the solver wall time"
+  stability:
+    type: object
+    description: "the stability corners (snakemake stability; docs/speed_accuracy.md)"
+    additionalProperties: false
+    required: [sweeps]
+    properties:
+      energy_tolerance:
+        type: number
+        exclusiveMinimum: 0
+        default: 1.0e-9
+        description: "largest accepted |energy_balance_error|"
+      sweeps:
+        type: array
+        minItems: 1
+        items:
+          type: object
+          additionalProperties: false
+          required: [name, scene, fluences_J_cm2]
+          properties:
+            name: {type: string, pattern: "^[A-Za-z0-9][A-Za-z0-9_]*$"}
+            scene: {type: object}
+            fluences_J_cm2: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 1}
+            expect_zero_depth: {type: boolean, default: false}
+            role: {type: string, description: "diffusion / diffusion_reference: the explicit-conduction cost study"}
   threads:
     type: object
     default: {1d: 1, 2d: 2, 3d: 2}

@@ -1,0 +1,13 @@
+# The small study of tests/test_slurm.py, merged over config/quick.yaml:
+#   snakemake --configfile config/quick.yaml tests/slurm/study.yaml -- results/slurmtest/depths.nc
+# One dataset of the quick study (1D columns 6 um deep, a few seconds per run): the 35 ns set,
+# both variants, at the two ends of its fluence range: 4 runs into depths.nc; plus the 3D
+# evolution run on 2 numba threads (a 2-CPU SLURM job). 5 simulate jobs and 1 depths job.
+study: slurmtest
+datasets:
+  select: [colina2011_1064nm_35ns]
+fluence_points: 2
+depth_figures:
+  - name: fig10
+    datasets: [colina2011_1064nm_35ns]
+    title: "Colina et al. 2011: 1064 nm, 35 ns"

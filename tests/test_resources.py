@@ -1,0 +1,77 @@
+"""Cluster resources of a run estimated from its scene (sphablate.study.run_mem_mb etc.)."""
+
+import pytest
+
+from sphablate.scene import Scene
+from sphablate.study import (
+    BYTES_PER_PARTICLE_SNAPSHOT,
+    EXTRA_STEPS,
+    JOB_WRAPPER_MB,
+    RUN_BASELINE_MB,
+    run_mem_mb,
+    run_particles,
+    run_runtime_min,
+    run_steps,
+)
+
+PAPER = {}  # the defaults are the paper's 3D box: 4.8 x 4.8 x 10.4 um at 0.2 um
+QUICK_1D = {"domain": {"dimension": 1, "size_um": [6.0], "spacing_um": 0.2}}
+
+
+def scene(updates=None, **laser):
+    data = Scene.from_dict(updates or {}).data
+    data["laser"].update(laser)
+    return Scene.from_dict(data).data
+
+
+def test_particles_are_the_box_lattice():
+    assert run_particles(scene(PAPER)) == 29952
+    nx, ny, nz = Scene.from_dict(QUICK_1D).lattice_shape
+    assert run_particles(scene(QUICK_1D)) == nx * ny * nz < 100
+
+
+def test_steps_grow_with_the_simulated_time():
+    short, long = scene(pulse_duration_ns=0.5), scene(pulse_duration_ns=35)
+    assert run_steps(short) == 200 + EXTRA_STEPS  # 2 x 0.5 ns / 5 ps (numerics.max_time_step_s)
+    assert run_steps(long) == 14000 + EXTRA_STEPS
+    # the solver's step counts seen in the studies stay below the estimate
+    assert run_steps(short) > 1575 and run_steps(long) > 9738
+    later = Scene.from_dict({"numerics": {"end_time_ns": 20}}).data
+    assert run_steps(later) > run_steps(scene(pulse_duration_ns=10))
+
+
+def test_memory_from_particles_and_snapshots():
+    small, paper = run_mem_mb(scene(QUICK_1D)), run_mem_mb(scene(PAPER))
+    assert RUN_BASELINE_MB + JOB_WRAPPER_MB < small <= RUN_BASELINE_MB + JOB_WRAPPER_MB + 100  # 1D: ~the baseline
+    assert paper == 900
+    assert all(mb % 100 == 0 for mb in (small, paper))
+    snaps = Scene.from_dict({"output": {"snapshot_times_ns": [2, 4, 6, 8, 10]}}).data
+    extra = 29952 * 5 * BYTES_PER_PARTICLE_SNAPSHOT / 1e6
+    assert run_mem_mb(snaps) >= paper + extra - 100
+    finer = Scene.from_dict({"domain": {"spacing_um": 0.1}}).data  # 8x the particles
+    assert run_mem_mb(finer) >= paper + 7 * 29952 * 2000 / 1e6 - 100
+
+
+def test_runtime_from_particles_time_and_threads():
+    assert run_runtime_min(scene(QUICK_1D, pulse_duration_ns=35)) == 10  # the floor
+    one, two = run_runtime_min(scene(PAPER, pulse_duration_ns=35), 1), run_runtime_min(scene(PAPER, pulse_duration_ns=35), 2)
+    assert (one, two) == (27, 15)
+    assert run_runtime_min(scene(PAPER, pulse_duration_ns=10), 2) <= two
+    finer = Scene.from_dict({"domain": {"spacing_um": 0.1}}).data
+    assert run_runtime_min(finer, 2) > 2 * run_runtime_min(scene(PAPER), 2)
+    assert run_runtime_min(scene(PAPER), 0) == run_runtime_min(scene(PAPER), 1)  # threads >= 1
+
+
+@pytest.mark.parametrize("config", ["config/config.yaml", "config/quick.yaml"])
+def test_every_run_of_the_studies_fits_a_small_node(config):
+    """The requests stay modest: every run of both studies fits a 4 GB, 1-hour slot."""
+    import yaml
+
+    from sphablate.study import make_plan
+
+    base = yaml.safe_load(open("config/config.yaml"))
+    cfg = {**base, **yaml.safe_load(open(config))}
+    plan = make_plan(cfg)
+    for run in plan.runs.values():
+        assert 500 <= run_mem_mb(run.scene) <= 4000
+        assert 10 <= run_runtime_min(run.scene, 2) <= 60

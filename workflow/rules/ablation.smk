@@ -1,0 +1,57 @@
+# The ablation study (issue #6; docs/ablation.md): every variant of config `ablation:` on its
+# datasets -> results/<study>/ablation/depths.nc -> reports/<study>/ablation_study.html.
+# A separate target, not in `all`:  snakemake --cores 2 ablation_study
+# Runs are the main study's rules (scene, simulate) and paths; identical scenes share a run.
+
+ABLATION_DIR = f"{REPORTS}/ablation_study"
+ABLATION_PNGS = ["depth_vs_fluence", "relative_change", "sensitivity"]
+ABLATION_TABLES = ["relative_change.csv", "sensitivity.csv", "sensitivity_overall.csv",
+                   "mechanisms.csv", "onsets.csv", "claims.json"]
+
+
+rule ablation_depths:
+    """Collect the ablation runs into one netCDF cube on (dataset, variant, fluence)."""
+    input:
+        runs=ABLATION.dataset_run_paths(RESULTS) if ABLATION else [],
+        cards=ABLATION.card_files() if ABLATION else [],
+        points=ABLATION.points_files() if ABLATION else [],
+    output:
+        f"{RESULTS}/ablation/depths.nc",
+    conda:
+        "../envs/sphablate.yaml"
+    log:
+        f"{RESULTS}/logs/ablation_depths.log",
+    script:
+        "../scripts/ablation_depths.py"
+
+
+rule ablation_study:
+    """The ablation-study report: depth per variant, changes vs full, sensitivity ranking, C5-C7."""
+    input:
+        notebook="workflow/notebooks/ablation_study.ipynb",
+        depths=f"{RESULTS}/ablation/depths.nc",
+    output:
+        html=report(
+            f"{REPORTS}/ablation_study.html",
+            caption="../report/ablation.rst",
+            category="Ablation study",
+        ),
+        ipynb=f"{REPORTS}/notebooks/ablation_study.ipynb",
+        pngs=[
+            report(f"{ABLATION_DIR}/{name}.png", caption="../report/ablation.rst", category="Ablation study")
+            for name in ABLATION_PNGS
+        ],
+        tables=[f"{ABLATION_DIR}/{name}" for name in ABLATION_TABLES],
+    params:
+        nb=lambda wc, input, output: json.dumps({
+            "depths_path": _abs(input.depths),
+            "sensitivity": ablation_section().get("sensitivity") or {},
+            "claims": ablation_section().get("claims") or {},
+            "output_dir": _abs(ABLATION_DIR),
+        }),
+    conda:
+        "../envs/sphablate.yaml"
+    log:
+        f"{RESULTS}/logs/figures/ablation_study.log",
+    shell:
+        NOTEBOOK_SHELL

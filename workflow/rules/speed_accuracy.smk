@@ -1,0 +1,52 @@
+# The speed/accuracy trade (issue #5; docs/speed_accuracy.md): config `speed_accuracy:` ->
+# results/<study>/speed_accuracy.nc -> reports/<study>/speed_accuracy.html (+ PNGs, CSV).
+# A separate target, not in `all`:  snakemake --cores 2 speed_accuracy
+# Each sweep point is one run of the main study's rules (scene, simulate):
+# results/<study>/runs/<condition>/sa_dx<dx>_h<h/dx>_dt<max dt>_r<reduce>/<F-tag>.nc
+
+SPEED_ACCURACY_DIR = f"{REPORTS}/speed_accuracy"
+SPEED_ACCURACY_PNGS = ["convergence", "pareto"]
+
+
+rule speed_accuracy_collect:
+    """Depth, wall time, steps of every sweep point; convergence order, Richardson depth, recommendation."""
+    input:
+        runs=sorted(SPEED_ACCURACY.run_paths(RESULTS)) if SPEED_ACCURACY else [],
+    output:
+        f"{RESULTS}/speed_accuracy.nc",
+    log:
+        f"{RESULTS}/logs/speed_accuracy_collect.log",
+    run:
+        plan = extra_plan("speed_accuracy")
+        _convergence.collect_speed_accuracy(plan, plan_run_files(plan)).to_netcdf(output[0])
+
+
+rule speed_accuracy:
+    """The speed/accuracy report: depth vs spacing with Richardson, Pareto plot, recommendation."""
+    input:
+        notebook="workflow/notebooks/speed_accuracy.ipynb",
+        results=f"{RESULTS}/speed_accuracy.nc",
+    output:
+        html=report(
+            f"{REPORTS}/speed_accuracy.html",
+            caption="../report/speed_accuracy.rst",
+            category="Speed and accuracy",
+        ),
+        ipynb=f"{REPORTS}/notebooks/speed_accuracy.ipynb",
+        pngs=[
+            report(f"{SPEED_ACCURACY_DIR}/{name}.png", caption="../report/speed_accuracy.rst",
+                   category="Speed and accuracy")
+            for name in SPEED_ACCURACY_PNGS
+        ],
+        table=f"{SPEED_ACCURACY_DIR}/recommendation.csv",
+    params:
+        nb=lambda wc, input, output: json.dumps({
+            "results_path": _abs(input.results),
+            "output_dir": _abs(SPEED_ACCURACY_DIR),
+        }),
+    conda:
+        "../envs/sphablate.yaml"
+    log:
+        f"{RESULTS}/logs/figures/speed_accuracy.log",
+    shell:
+        NOTEBOOK_SHELL

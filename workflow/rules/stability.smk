@@ -1,0 +1,51 @@
+# Stability at the corners of the parameter space (issue #5; docs/speed_accuracy.md): config
+# `stability:` -> results/<study>/stability.csv -> reports/<study>/stability.html (+ PNGs).
+# A separate target, not in `all`:  snakemake --cores 2 stability
+# Each run is one of the main study's rules (scene, simulate): results/<study>/runs/<sweep>/stability/<F-tag>.nc
+
+STABILITY_DIR = f"{REPORTS}/stability"
+STABILITY_PNGS = ["checks", "cost"]
+
+
+rule stability_table:
+    """One row per run: steps, wall time, audit error, max T in the target vs Tc, NaN and monotone checks."""
+    input:
+        runs=sorted(STABILITY.run_paths(RESULTS)) if STABILITY else [],
+    output:
+        report(f"{RESULTS}/stability.csv", caption="../report/stability.rst", category="Stability"),
+    log:
+        f"{RESULTS}/logs/stability_table.log",
+    params:
+        tolerance=lambda wc: float(config["stability"].get("energy_tolerance", 1e-9)),
+    run:
+        plan = extra_plan("stability")
+        _convergence.stability_table(plan, plan_run_files(plan), params.tolerance).to_csv(output[0], index=False)
+
+
+rule stability:
+    """The stability report: every check per run and sweep, and the explicit-conduction cost."""
+    input:
+        notebook="workflow/notebooks/stability.ipynb",
+        table=f"{RESULTS}/stability.csv",
+    output:
+        html=report(
+            f"{REPORTS}/stability.html",
+            caption="../report/stability.rst",
+            category="Stability",
+        ),
+        ipynb=f"{REPORTS}/notebooks/stability.ipynb",
+        pngs=[
+            report(f"{STABILITY_DIR}/{name}.png", caption="../report/stability.rst", category="Stability")
+            for name in STABILITY_PNGS
+        ],
+    params:
+        nb=lambda wc, input, output: json.dumps({
+            "table_path": _abs(input.table),
+            "output_dir": _abs(STABILITY_DIR),
+        }),
+    conda:
+        "../envs/sphablate.yaml"
+    log:
+        f"{RESULTS}/logs/figures/stability.log",
+    shell:
+        NOTEBOOK_SHELL
