@@ -4,8 +4,8 @@ Measures, on the 29,952-particle lattice of the paper (4.8 x 4.8 x 10.4 um at 0.
 - one conduction sweep over the whole lattice (ms per step, unique neighbour-pair
   updates per second; median of --repeats) and one property update;
 - the whole step (advance) per step on a heated lattice;
-- the wall time of a full run of the 10 ns / 515 nm / 7.5 J/cm2 scene (compile excluded:
-  the run is repeated once warm).
+- the wall time of a full run of the 10 ns / 515 nm / 7.5 J/cm2 scene, unreduced (the whole
+  box) and with the default reductions (a quarter box), compile excluded (each run repeated warm).
 
 Usage::
 
@@ -57,7 +57,8 @@ def main(argv=None):
     parser.add_argument("--repeats", type=int, default=20, help="repetitions per timing (median reported)")
     parser.add_argument("--no-full-run", action="store_true", help="skip the full 10 ns run")
     args = parser.parse_args(argv)
-    scene = Scene.defaults()
+    reduced = Scene.defaults()
+    scene = reduced.with_updates({"numerics.reduce": False})
     result = {"machine": {"processor": platform.processor() or platform.machine(), "cpus": numba.config.NUMBA_NUM_THREADS,
                           "python": platform.python_version(), "numba": numba.__version__},
               "scene": "defaults (10 ns, 515 nm, 7.5 J/cm2, 3D 0.2 um, h/dx 1.5)", "by_threads": {}}
@@ -67,13 +68,15 @@ def main(argv=None):
         run.h[:] = np.where(run.state == 0, run.material.enthalpy(1200.0), 0.0)  # every particle works
         entry = sweep_figures(run, args.repeats)
         if not args.no_full_run:
-            simulate(scene)  # compile and warm the cache
-            start = time.perf_counter()
-            ds = simulate(scene)
-            entry["full_run_wall_s"] = time.perf_counter() - start
-            entry["full_run_steps"] = int(ds.attrs["n_steps"])
-            entry["full_run_ms_per_step"] = entry["full_run_wall_s"] / entry["full_run_steps"] * 1e3
-            entry["full_run_ablation_depth_um"] = float(ds["ablation_depth"]) * 1e6
+            for label, run_scene in (("unreduced", scene), ("reduced", reduced)):
+                simulate(run_scene)  # compile and warm the cache
+                start = time.perf_counter()
+                ds = simulate(run_scene)
+                wall = time.perf_counter() - start
+                entry[f"full_run_{label}"] = {
+                    "wall_s": wall, "steps": int(ds.attrs["n_steps"]), "ms_per_step": wall / ds.attrs["n_steps"] * 1e3,
+                    "particles": int(ds.attrs["n_particles"]), "threads": int(ds.attrs["threads"]),
+                    "ablation_depth_um": float(ds["ablation_depth"]) * 1e6}
         result["by_threads"][str(threads)] = entry
     print(json.dumps(result, indent=2))
 

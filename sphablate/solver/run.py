@@ -17,7 +17,7 @@ from .step import N_AUDIT, OK, StepConfig, advance, update_properties
 STEPS_PER_CALL = 500  # steps between progress reports
 #: below this many particles a step is too short to share: run single-threaded (results are
 #: identical for any thread count; waking threads costs more than it saves, badly so on a busy machine)
-MIN_PARTICLES_PER_THREAD = 4000
+MIN_PARTICLES_PER_THREAD = 2000
 
 
 def _git_commit():
