@@ -290,30 +290,27 @@ def _defaults(spec: dict) -> dict:
             for key, item in spec.items()}
 
 
-def _merge(base: dict, updates: dict) -> dict:
-    """Deep copy of ``base`` with ``updates`` merged in (mappings merge, others replace)."""
+def merge(base: dict, updates: dict) -> dict:
+    """Deep copy of ``base`` with ``updates`` merged in (mappings merge, other values replace)."""
     merged = copy.deepcopy(base)
     for key, value in updates.items():
         if isinstance(value, dict) and isinstance(merged.get(key), dict):
-            merged[key] = _merge(merged[key], value)
+            merged[key] = merge(merged[key], value)
         else:
             merged[key] = copy.deepcopy(value)
     return merged
 
 
-def _undot(updates: dict) -> dict:
-    """Turn ``{"a.b": 1}`` into ``{"a": {"b": 1}}`` (keys without dots are kept)."""
+def undot(updates: dict) -> dict:
+    """``{"a.b": 1, "c": {"d.e": 2}}`` -> ``{"a": {"b": 1}, "c": {"d": {"e": 2}}}``."""
     nested: dict = {}
     for key, value in updates.items():
         *sections, leaf = str(key).split(".")
-        nested = _merge(nested, _nest(sections, {leaf: value}))
+        item = {leaf: undot(value) if isinstance(value, dict) else copy.deepcopy(value)}
+        for section in reversed(sections):
+            item = {section: item}
+        nested = merge(nested, item)
     return nested
-
-
-def _nest(sections: list[str], leaf: dict) -> dict:
-    for section in reversed(sections):
-        leaf = {section: leaf}
-    return leaf
 
 
 # --------------------------------------------------------------------------
@@ -460,7 +457,7 @@ def _validate(raw: Any) -> dict:
     """Merge ``raw`` over the defaults and check it all; raise one SceneError listing every problem."""
     if not isinstance(raw, dict):
         raise SceneError(f"a scene must be a mapping of keys to values, not {_fmt(raw)}")
-    data, errors = _check_fields(SPEC, _merge(_defaults(SPEC), raw))
+    data, errors = _check_fields(SPEC, merge(_defaults(SPEC), raw))
     for keys, check in _CROSS_CHECKS:
         if all(_has(data, key) for key in keys):
             errors += check(data)
@@ -571,7 +568,7 @@ class Scene:
             or ``{"laser": {"fluence_J_cm2": 12.9}}``. Mappings merge; other
             values replace.
         """
-        return Scene(_merge(self._data, _undot(updates)))
+        return Scene(merge(self._data, undot(updates)))
 
     # access --------------------------------------------------------------
 

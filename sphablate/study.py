@@ -41,6 +41,8 @@ import xarray as xr
 
 from sphablate.datasets import Card, load_cards
 from sphablate.scene import Scene
+from sphablate.scene import merge as _merge
+from sphablate.scene import undot as _undot
 
 __all__ = [
     "EVOLUTION", "FLUENCE_DECIMALS", "Plan", "Run", "StudyError", "collect_depths",
@@ -58,34 +60,6 @@ _NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_-]*$")
 
 class StudyError(ValueError):
     """An inconsistent study config (unknown dataset, variant or figure entry)."""
-
-
-# --------------------------------------------------------------------------
-# nested scene dicts
-# --------------------------------------------------------------------------
-
-
-def _merge(base: dict, updates: dict) -> dict:
-    """Deep copy of ``base`` with ``updates`` merged in (mappings merge, other values replace)."""
-    merged = copy.deepcopy(base)
-    for key, value in updates.items():
-        if isinstance(value, dict) and isinstance(merged.get(key), dict):
-            merged[key] = _merge(merged[key], value)
-        else:
-            merged[key] = copy.deepcopy(value)
-    return merged
-
-
-def _undot(updates: dict) -> dict:
-    """``{"a.b": 1, "c": {"d.e": 2}}`` -> ``{"a": {"b": 1}, "c": {"d": {"e": 2}}}``."""
-    nested: dict = {}
-    for key, value in updates.items():
-        *sections, leaf = str(key).split(".")
-        item = {leaf: _undot(value) if isinstance(value, dict) else copy.deepcopy(value)}
-        for section in reversed(sections):
-            item = {section: item}
-        nested = _merge(nested, item)
-    return nested
 
 
 # --------------------------------------------------------------------------
@@ -249,7 +223,7 @@ def _check_name(kind: str, name: str) -> None:
 
 def _validated(scene: dict, what: str) -> tuple[dict, int]:
     """The scene completed with defaults (raises StudyError naming ``what``)."""
-    from sphablate.scene import SceneError
+    from sphablate.scene import Scene, SceneError
 
     try:
         resolved = Scene.from_dict(scene)
