@@ -272,7 +272,7 @@ def build_parser() -> argparse.ArgumentParser:
                "  sphablate scene --defaults > scene.yaml\n"
                "  sphablate scene --check scene.yaml --set laser.fluence_J_cm2=12.9\n"
                "  sphablate run scene.yaml -o results/run.nc --threads 4\n\n"
-               "exit codes: 0 success, 2 bad input, 130 interrupted",
+               "exit codes: 0 success, 1 simulation failed (NaN/Inf), 2 bad input, 130 interrupted",
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
