@@ -1,17 +1,22 @@
 """Benchmark the SPH solver on the paper's lattice and print the figures as JSON.
 
-Measures, on the 29,952-particle lattice of the paper (4.8 x 4.8 x 10.4 um at 0.2 um):
-- one conduction sweep over the whole lattice (ms per step, unique neighbour-pair
-  updates per second; median of --repeats) and one property update;
-- the whole step (advance) per step on a heated lattice;
-- the wall time of a full run of the 10 ns / 515 nm / 7.5 J/cm2 scene, unreduced (the whole
-  box) and with the default reductions (a quarter box), compile excluded (each run repeated warm).
+Measures, at each thread count, on the 29,952-particle lattice of the paper
+(4.8 x 4.8 x 10.4 um at 0.2 um, h/dx 1.5, 1,237,580 unique neighbour pairs):
+
+- one conduction sweep over the whole heated lattice (ms, unique neighbour-pair
+  updates per second; median of --repeats), as the runs use it (power only) and with
+  the conductance sums (the steps on which the diffusion limit could bind), and one
+  property update;
+- the wall time of whole runs (compile excluded: each run once to warm, then timed)
+  of 10 ns / 515 nm / 7.5 J/cm2 and 35 ns / 1064 nm / 46.5 J/cm2, unreduced (the whole
+  box) and with the default reductions.
 
 Usage::
 
-    python benchmarks/bench_solver.py [--threads 1 2] [--repeats 20] [--no-full-run]
+    python benchmarks/bench_solver.py [--threads 1 2] [--repeats 50] [--no-full-run]
 
-State the machine with the figures (``nproc``, CPU model); these are not tests.
+State the machine with the figures (``nproc``, CPU model) and run it on an otherwise
+idle machine: numba's threads slow down badly when the cores are shared. Not a test.
 """
 
 import argparse
@@ -25,7 +30,14 @@ import numpy as np
 
 from sphablate.scene import Scene
 from sphablate.solver import Run, simulate
-from sphablate.solver.step import conduction, update_properties
+from sphablate.solver.step import update_properties
+from sphablate.solver.sweep import conduction
+
+RUNS = {
+    "10ns_515nm_7.5Jcm2": {},
+    "35ns_1064nm_46.5Jcm2": {"laser.pulse_duration_ns": 35.0, "laser.wavelength_nm": 1064.0,
+                             "laser.fluence_J_cm2": 46.5},
+}
 
 
 def _median_time(fn, repeats):
@@ -39,44 +51,55 @@ def _median_time(fn, repeats):
 
 
 def sweep_figures(run, repeats):
-    """Median ms of one full-lattice conduction sweep and property update, and pair updates/s."""
+    """Median ms of one whole-lattice conduction sweep (without/with conductances) and property update."""
     nz = run.lattice.shape[2]
-    T, k, V, cp, power, cond, sink = run.work
     pairs = run.lattice.n_neighbour_pairs
-    t_cond = _median_time(lambda: conduction(run.offsets, run.G, run.xmap, run.ymap, run.state, T, k, V, run.is_boundary, run.cfg, nz,
-                                             power, cond, sink), repeats)
-    t_prop = _median_time(lambda: update_properties(run.h, run.state, run.mfrac, run.material.params, run.cfg, nz,
-                                                    T, k, V, cp), repeats)
-    return {"conduction_ms": t_cond * 1e3, "unique_pair_updates_per_s": pairs / t_cond,
-            "property_update_ms": t_prop * 1e3, "n_unique_pairs": pairs}
+    figures = {"n_unique_pairs": pairs}
+    for label, with_conductance in (("power_only", False), ("with_conductance", True)):
+        t = _median_time(lambda: conduction(run.sweep, nz, with_conductance, *run.padded), repeats)
+        figures[f"conduction_{label}_ms"] = t * 1e3
+        figures[f"conduction_{label}_unique_pair_updates_per_s"] = pairs / t
+    t = _median_time(lambda: update_properties(run.h, run.state, run.mfrac, run.material.params, run.cfg, nz,
+                                               *run.work, run.sweep, *run.padded[:3]), repeats)
+    figures["property_update_ms"] = t * 1e3
+    return figures
+
+
+def run_figures(scene):
+    simulate(scene)  # compile and warm the cache
+    start = time.perf_counter()
+    ds = simulate(scene)
+    wall = time.perf_counter() - start
+    return {"wall_s": wall, "steps": int(ds.attrs["n_steps"]),
+            "steps_with_conductance": int(ds.attrs["n_steps_with_conductance"]),
+            "ms_per_step": wall / ds.attrs["n_steps"] * 1e3, "particles": int(ds.attrs["n_particles"]),
+            "threads": int(ds.attrs["threads"]), "reduction": ds.attrs["reduction"],
+            "ablation_depth_um": float(ds["ablation_depth"]) * 1e6}
 
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--threads", type=int, nargs="+", default=[1, 2], help="numba thread counts to measure")
-    parser.add_argument("--repeats", type=int, default=20, help="repetitions per timing (median reported)")
-    parser.add_argument("--no-full-run", action="store_true", help="skip the full 10 ns run")
+    parser.add_argument("--repeats", type=int, default=50, help="repetitions per sweep timing (median reported)")
+    parser.add_argument("--no-full-run", action="store_true", help="skip the whole runs")
     args = parser.parse_args(argv)
-    reduced = Scene.defaults()
-    scene = reduced.with_updates({"numerics.reduce": False})
     result = {"machine": {"processor": platform.processor() or platform.machine(), "cpus": numba.config.NUMBA_NUM_THREADS,
                           "python": platform.python_version(), "numba": numba.__version__},
-              "scene": "defaults (10 ns, 515 nm, 7.5 J/cm2, 3D 0.2 um, h/dx 1.5)", "by_threads": {}}
+              "lattice": "paper box 4.8 x 4.8 x 10.4 um, 0.2 um, h/dx 1.5, 3D, unreduced", "by_threads": {}}
     for threads in args.threads:
         numba.set_num_threads(threads)
-        run = Run(scene)
+        run = Run(Scene.defaults().with_updates({"numerics.reduce": False}))
         run.h[:] = np.where(run.state == 0, run.material.enthalpy(1200.0), 0.0)  # every particle works
+        nz = run.lattice.shape[2]
+        update_properties(run.h, run.state, run.mfrac, run.material.params, run.cfg, nz, *run.work, run.sweep,
+                          *run.padded[:3])
         entry = sweep_figures(run, args.repeats)
         if not args.no_full_run:
-            for label, run_scene in (("unreduced", scene), ("reduced", reduced)):
-                simulate(run_scene)  # compile and warm the cache
-                start = time.perf_counter()
-                ds = simulate(run_scene)
-                wall = time.perf_counter() - start
-                entry[f"full_run_{label}"] = {
-                    "wall_s": wall, "steps": int(ds.attrs["n_steps"]), "ms_per_step": wall / ds.attrs["n_steps"] * 1e3,
-                    "particles": int(ds.attrs["n_particles"]), "threads": int(ds.attrs["threads"]),
-                    "ablation_depth_um": float(ds["ablation_depth"]) * 1e6}
+            for name, updates in RUNS.items():
+                reduced = Scene.defaults().with_updates(updates)
+                for label, scene in (("unreduced", reduced.with_updates({"numerics.reduce": False})),
+                                     ("reduced", reduced)):
+                    entry[f"run_{name}_{label}"] = run_figures(scene)
         result["by_threads"][str(threads)] = entry
     print(json.dumps(result, indent=2))
 

@@ -50,6 +50,8 @@ from typing import Any
 import pandas as pd
 import yaml
 
+from .io import write_text_atomic
+
 __all__ = [
     "DEFAULT_DIR", "FORMAT", "POINTS_COLUMNS", "POINTS_STATUSES", "Card", "DatasetError",
     "check_all", "import_wpd", "load_card", "load_cards", "load_points", "read_wpd",
@@ -353,16 +355,13 @@ def load_points(path: str | Path) -> pd.DataFrame:
 
 def write_points(frame: pd.DataFrame, path: str | Path) -> None:
     """Write a points table with the standard header (atomically: temp file + rename)."""
-    path = Path(path)
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(POINTS_COLUMNS)
     for row in frame.itertuples(index=False):
         err = "" if row.depth_err_um is None or math.isnan(row.depth_err_um) else f"{row.depth_err_um:.6g}"
         writer.writerow([f"{row.fluence_J_cm2:.6g}", f"{row.depth_um:.6g}", err, row.note])
-    part = path.with_name(path.name + ".part")
-    part.write_text(buffer.getvalue(), encoding="utf-8")
-    part.replace(path)
+    write_text_atomic(buffer.getvalue(), path)
 
 
 def check_all(directory: str | Path = DEFAULT_DIR) -> list[dict]:
@@ -579,9 +578,7 @@ def _set_points_status(card: Card, status: str) -> None:
     if count != 1:
         raise DatasetError(f"{card.path}: no top-level 'points:' line to update")
     if new != text:
-        part = card.path.with_name(card.path.name + ".part")
-        part.write_text(new, encoding="utf-8")
-        part.replace(card.path)
+        write_text_atomic(new, card.path)
 
 
 def points_table(cards: dict[str, Card]) -> dict[str, pd.DataFrame]:

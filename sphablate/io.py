@@ -1,4 +1,4 @@
-"""Writing results: atomic NetCDF output."""
+"""Writing results atomically: NetCDF datasets and text files."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-__all__ = ["write_netcdf_atomic"]
+__all__ = ["write_netcdf_atomic", "write_text_atomic"]
 
 
 def _netcdf_attr(value):
@@ -28,6 +28,29 @@ def _netcdf_safe(ds: xr.Dataset) -> xr.Dataset:
     return out
 
 
+def _replace_atomically(path: str | os.PathLike, write) -> None:
+    """Call ``write(part)`` on a temporary sibling of ``path``, then rename it onto ``path``.
+
+    ``path`` is either complete or untouched: on any exception, KeyboardInterrupt
+    included, the temporary file is removed and the exception re-raised. Missing
+    parent directories are created.
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    part = path.with_name(f"{path.name}.{secrets.token_hex(4)}.part")
+    try:
+        write(part)
+        os.replace(part, path)
+    except BaseException:
+        part.unlink(missing_ok=True)
+        raise
+
+
+def write_text_atomic(text: str, path: str | os.PathLike) -> None:
+    """Write ``text`` (UTF-8) to ``path`` so that ``path`` is either complete or as it was."""
+    _replace_atomically(path, lambda part: part.write_text(text, encoding="utf-8"))
+
+
 def write_netcdf_atomic(ds: xr.Dataset, path: str | os.PathLike) -> None:
     """Write ``ds`` to ``path`` as NetCDF-4 so that ``path`` is either complete or absent.
 
@@ -44,12 +67,4 @@ def write_netcdf_atomic(ds: xr.Dataset, path: str | os.PathLike) -> None:
     path : str or os.PathLike
         Destination file.
     """
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    part = path.with_name(f"{path.name}.{secrets.token_hex(4)}.part")
-    try:
-        _netcdf_safe(ds).to_netcdf(part, engine="netcdf4")
-        os.replace(part, path)
-    except BaseException:
-        part.unlink(missing_ok=True)
-        raise
+    _replace_atomically(path, lambda part: _netcdf_safe(ds).to_netcdf(part, engine="netcdf4"))

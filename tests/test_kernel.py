@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from sphablate.solver import kernel
-from sphablate.solver.lattice import ACTIVE, Lattice
-from sphablate.solver.step import StepConfig, conduction
+from sphablate.solver.lattice import Lattice
+from sphablate.solver.sweep import conduction_of, plan
 
 
 @pytest.mark.parametrize("dimension", [1, 2, 3])
@@ -59,12 +59,7 @@ def test_laplacian_of_quadratic_is_exact_up_to_lattice_moment(dimension):
     N = lat.n_particles
     k = np.ones(N)
     V = np.full(N, lat.particle_measure)
-    state = np.full(N, ACTIVE, dtype=np.int8)
-    cfg = StepConfig(*n, dimension, 0, *([0.0] * 4), *([False] * 6), *([0.0] * 8))
-    power, cond, sink = np.zeros(N), np.zeros(N), np.zeros(N)
-    off, G, _ = lat.stencil
-    conduction(off, G, lat.neighbour_map(0), lat.neighbour_map(1), state, T, k, V, np.zeros(N), cfg, n[2],
-               power, cond, sink)
+    power, _ = conduction_of(plan(lat), T, k, V)
     reach = int(np.ceil(2 * 1.5))
     interior = np.ones(N, bool)
     for axis, size in enumerate(n):

@@ -95,6 +95,7 @@ def build_dataset(run, hist_t, history, probes, snap_t, snapshots, provenance):
         "dimension_simulated": lat.dimension,
         "reduction": run.reduction.summary,
         "n_steps": run.n_steps,
+        "n_steps_with_conductance": int(run.clock[4]),  # steps on which the diffusion limit could bind
         "h_over_dx": lat.h_over_dx,
         "laplacian_moment": lat.laplacian_moment,
         "depth_definition": "initial surface to current surface on the beam axis: spacing per removed particle "

@@ -10,8 +10,8 @@ import numpy as np
 from .. import __version__, materials
 from ..errors import SimulationError
 from ..physics.optics import reflectivity
-from . import output, reduction
-from .lattice import ACTIVE, BOUNDARY, EJECTED, EVAPORATED, Lattice
+from . import output, reduction, sweep
+from .lattice import ACTIVE, EJECTED, EVAPORATED, Lattice
 from .step import N_AUDIT, OK, StepConfig, advance, update_properties
 
 STEPS_PER_CALL = 500  # steps between progress reports
@@ -74,14 +74,16 @@ class Run:
         self.top = np.zeros(nx * ny, dtype=np.int64)
         self.t_eject = np.full(n, np.nan)
         self.v_eject = np.zeros(n)
-        self.clock = np.zeros(4)  # t, steps, offending particle, heated depth
+        self.clock = np.zeros(5)  # t, steps, offending particle, heated depth, steps with conductance sums
         self.audit = np.zeros(N_AUDIT)
-        self.work = [np.zeros(n) for _ in range(7)]  # T, k, V, cp, power, conductance, sink
+        self.work = [np.zeros(n) for _ in range(4)]  # T, k, V, cp
         self.offsets, self.G, self.r = lat.stencil
         self.threads = 1  # numba threads of the last advance
-        self.is_boundary = (self.state == BOUNDARY).astype(np.float64)
         self.xmap, self.ymap = lat.neighbour_map(0), lat.neighbour_map(1)
-        update_properties(self.h, self.state, self.mfrac, mat.params, self.cfg, nz, *self.work[:4])
+        self.sweep = sweep.plan(lat)
+        self.padded = sweep.padded_arrays(self.sweep)
+        update_properties(self.h, self.state, self.mfrac, mat.params, self.cfg, nz, *self.work, self.sweep,
+                          *self.padded[:3])
 
     @property
     def T(self):
@@ -108,9 +110,9 @@ class Run:
     def _advance_to(self, t_stop, progress, end_time):
         while self.clock[0] < t_stop * (1.0 - 1e-14):
             code = advance(t_stop, self.clock, self.h, self.mfrac, self.state, self.top, self.t_eject,
-                           self.v_eject, self.lattice.irradiated_columns, self.is_boundary, self.offsets, self.G, self.r,
-                           self.xmap, self.ymap,
-                           self.material.params, self.cfg, *self.work, self.audit, STEPS_PER_CALL)
+                           self.v_eject, self.lattice.irradiated_columns, self.offsets, self.G, self.r,
+                           self.xmap, self.ymap, self.material.params, self.cfg, *self.work, self.sweep,
+                           self.padded, self.audit, STEPS_PER_CALL)
             if code != OK:
                 i = int(self.clock[2])
                 raise SimulationError(

@@ -4,10 +4,10 @@ One step from t to t + dt (Zhong et al. 2024, Secs 3.1-3.4):
 
 1. T_i = T(h_i) from the enthalpy; k_i, rho_i and the SPH volume
    V_i = m_i / rho_i (or m_i / rho_0 with the lattice density).
-2. Conduction (Eq. 8), gathered per particle so every thread writes only its own
-   particle:  P_i = sum_j V_i V_j 4 k_i k_j / (k_i + k_j) G_ij (T_j - T_i), with
-   G = -W'(r)/r. Each pair term is exactly antisymmetric, so conduction conserves
-   the total enthalpy to round-off.
+2. Conduction (Eq. 8):  P_i = sum_j V_i V_j 4 k_i k_j / (k_i + k_j) G_ij (T_j - T_i),
+   with G = -W'(r)/r, each pair computed once and added to both particles with
+   opposite signs (:mod:`.sweep`), so conduction conserves the total enthalpy to
+   round-off.
 3. Surface of each irradiated column (its topmost active particle, temperature T_s):
    absorbed laser energy (1 - R(T_s)) A int_t^{t+dt} I dt (Eqs 11-12, the exact
    pulse integral), Hertz-Knudsen mass loss dm = mdot(T_s) A dt (Eq. 15, from the
@@ -19,7 +19,8 @@ One step from t to t + dt (Zhong et al. 2024, Secs 3.1-3.4):
    equally by the column's particles whose div r < 0.8 d (2.4 in 3D).
 4. dt = min(max step, |dT| limit, diffusion limit m_i c_p,i / sum_j c_ij (the
    bound under which the explicit update keeps the maximum principle), mass-loss
-   limit f_max m_0 / (mdot A), time left to the next output).
+   limit f_max m_0 / (mdot A), time left to the next output). The sums c_ij are
+   computed only on steps where a bound on them says the diffusion limit could bind.
 5. Update h_i = (m_i h_i + dt P_i + Q_i - dm h_i) / (m_i - dm); a surface particle
    at or above 0.91 T_c is ejected (flagged, flies off at the Eq. 14 velocity, no
    more heat exchange), one whose mass is gone is flagged evaporated, and the
@@ -38,6 +39,7 @@ from ..physics.losses import heat_loss_flux
 from ..physics.optics import reflectivity
 from ..physics.removal import ejection_velocity, evaporation_flux
 from ..physics.thermo import conductivity, density, heat_capacity, temperature
+from .sweep import conduction, copy_mirror_ghosts, diffusion_may_limit
 
 ACTIVE, BOUNDARY, EJECTED, EVAPORATED = 0, 1, 2, 3
 
@@ -64,65 +66,31 @@ OK, NON_FINITE = 0, 1
 
 
 @njit(parallel=True, cache=True)
-def update_properties(h, state, mfrac, p, cfg, depth, T, k, V, cp):
-    """Fill T, k, V (SPH volume) and c_p of the particles in the top ``depth`` layers."""
+def update_properties(h, state, mfrac, p, cfg, depth, T, k, V, cp, sp, Tp, kp, Vkp):
+    """Fill T, k, V (SPH volume) and c_p of the particles in the top ``depth`` layers.
+
+    Also loads the padded arrays of the sweep (:mod:`.sweep`): T, k and V k, with
+    V k = 0 and k = 1 for removed particles (no exchange), and the mirror ghosts.
+    """
     nz = cfg.nz
     for col in prange(cfg.nx * cfg.ny):
         for i in range(col * nz, col * nz + depth):
             T[i] = temperature(h[i], p)
             cp[i] = heat_capacity(T[i], p)
+            q = sp.index[i]
+            Tp[q] = T[i]
             if state[i] >= EJECTED:
                 k[i] = 0.0
                 V[i] = 0.0
+                kp[q] = 1.0
+                Vkp[q] = 0.0
                 continue
             k[i] = conductivity(T[i], p)
             rho = cfg.rho0 if cfg.lattice_density else density(T[i], p)
             V[i] = mfrac[i] * cfg.measure * cfg.rho0 / rho
-
-
-@njit(parallel=True, cache=True)
-def conduction(offsets, G, xmap, ymap, state, T, k, V, is_boundary, cfg, depth, power, conductance, sink):
-    """Gather the SPH conduction power P_i [W], sum_j c_ij and the power into boundary neighbours.
-
-    Only the top ``depth`` layers are swept: below them every particle is still
-    at exactly 300 K and its neighbours within ~1e-9 K of it.
-    Offsets are looped outside and a column's layers inside, branch-free (a
-    removed neighbour has k = V = 0 and so contributes 0), so the inner loop is
-    contiguous; each particle still sums its neighbours in the fixed stencil
-    order, whatever the number of threads. ``xmap``/``ymap`` give the lateral
-    neighbour index (-1 outside the box; the mirror image across a symmetry plane).
-    """
-    nx, ny, nz = cfg.nx, cfg.ny, cfg.nz
-    pad = (xmap.size - nx) // 2
-    for col in prange(nx * ny):
-        ix = col // ny
-        iy = col % ny
-        base = col * nz
-        for iz in range(depth):
-            power[base + iz] = 0.0
-            conductance[base + iz] = 0.0
-            sink[base + iz] = 0.0
-        for o in range(G.size):
-            jx = xmap[ix + offsets[o, 0] + pad]
-            jy = ymap[iy + offsets[o, 1] + pad]
-            if jx < 0 or jy < 0:
-                continue
-            oz = offsets[o, 2]
-            jbase = (jx * ny + jy) * nz + oz
-            g = G[o]
-            for iz in range(max(0, -oz), min(depth, nz - oz)):
-                i = base + iz
-                j = jbase + iz
-                c = (V[i] * V[j]) * (4.0 * (k[i] * k[j]) / (k[i] + k[j] + 1e-300)) * g
-                f = c * (T[j] - T[i])
-                power[i] += f
-                conductance[i] += c
-                sink[i] -= f * is_boundary[j]
-        for iz in range(depth):
-            if state[base + iz] != ACTIVE:
-                power[base + iz] = 0.0
-                conductance[base + iz] = 0.0
-                sink[base + iz] = 0.0
+            kp[q] = k[i]
+            Vkp[q] = V[i] * k[i]
+    copy_mirror_ghosts(sp, depth, Tp, kp, Vkp)
 
 
 @njit(cache=True)
@@ -182,17 +150,20 @@ def surface_shares(c, top, offsets, G, r, xmap, ymap, state, mfrac, V, cfg, idx,
 
 
 @njit(cache=True)
-def advance(t_stop, clock, h, mfrac, state, top, t_eject, v_eject, columns, is_boundary,
-            offsets, G, r, xmap, ymap, p, cfg, T, k, V, cp, power, conductance, sink, audit, max_steps):
+def advance(t_stop, clock, h, mfrac, state, top, t_eject, v_eject, columns, offsets, G, r, xmap, ymap, p, cfg,
+            T, k, V, cp, sp, padded, audit, max_steps):
     """Advance the state from clock[0] to t_stop [s] (at most max_steps steps).
 
-    clock = [t, steps, bad particle, heated depth]; arrays are updated in place.
+    clock = [t, steps, bad particle, heated depth, steps with the conductance sums];
+    arrays are updated in place; ``padded`` are the sweep's arrays (:func:`.sweep.padded_arrays`).
     The heated depth is the number of top layers that hold a particle warmer than
     COLD_ENTHALPY; work is limited to it plus the stencil reach (deeper particles
     are exactly at 300 K and their neighbours within ~1e-9 K of it). Returns OK, or NON_FINITE (with
     clock[2] = the offending particle) if a rate is NaN/Inf.
     """
+    Tp, kp, Vkp, P, C, Q, D = padded
     nz = cfg.nz
+    n_all = cfg.nx * cfg.ny  # columns of the lattice
     last = nz - cfg.boundary_layers
     n_cols = columns.size
     col_R = np.zeros(n_cols)
@@ -204,9 +175,7 @@ def advance(t_stop, clock, h, mfrac, state, top, t_eject, v_eject, columns, is_b
     extra = np.zeros(h.size)
     dm_top = np.zeros(n_cols)
     T_pe = p.phase_explosion_fraction * p.critical_temperature
-    reach = 0
-    for o in range(G.size):
-        reach = max(reach, abs(offsets[o, 2]))
+    reach = sp.reach
     for i in range(h.size):  # the heated depth of the state as handed in
         if state[i] == ACTIVE and h[i] > COLD_ENTHALPY and i % nz + 1 > clock[3]:
             clock[3] = i % nz + 1
@@ -217,8 +186,7 @@ def advance(t_stop, clock, h, mfrac, state, top, t_eject, v_eject, columns, is_b
         for a in range(n_cols):
             heated = max(heated, top[columns[a]] + 2)  # the surface and the layer below take energy
         depth = min(nz, heated + reach)
-        update_properties(h, state, mfrac, p, cfg, depth, T, k, V, cp)
-        conduction(offsets, G, xmap, ymap, state, T, k, V, is_boundary, cfg, depth, power, conductance, sink)
+        update_properties(h, state, mfrac, p, cfg, depth, T, k, V, cp, sp, Tp, kp, Vkp)
         # surface rates at time t (for the step size)
         I_t = intensity(t, cfg.fluence, cfg.duration)
         for a in range(n_cols):
@@ -236,23 +204,27 @@ def advance(t_stop, clock, h, mfrac, state, top, t_eject, v_eject, columns, is_b
             q = (1.0 - col_R[a]) * I_t * cfg.area - p.latent_heat_vaporisation * col_mdot[a] * cfg.area - col_loss[a]
             for b in range(col_n[a]):
                 extra[col_idx[a, b]] += col_share[a, b] * q
-        # step size
+        # step size: the limits known before the sweep, then the temperature-change and diffusion limits
         dt = min(cfg.max_dt, t_stop - t)
-        for i in range(h.size):
-            if i % nz >= depth or state[i] != ACTIVE:
-                continue
-            rate = power[i] + extra[i]
-            if not math.isfinite(rate):
-                clock[2] = i
-                return NON_FINITE
-            heat_cap = mfrac[i] * cfg.m0 * cp[i]
-            if rate != 0.0:
-                dt = min(dt, cfg.max_dT * heat_cap / abs(rate))
-            if conductance[i] > 0.0:
-                dt = min(dt, heat_cap / conductance[i])
         for a in range(n_cols):
             if col_mdot[a] > 0.0:
                 dt = min(dt, cfg.max_mass_fraction * cfg.m0 / (col_mdot[a] * cfg.area))
+        with_conductance = diffusion_may_limit(dt, sp, state, mfrac, k, V, cp, cfg.m0, depth)
+        clock[4] += with_conductance
+        conduction(sp, depth, with_conductance, Tp, kp, Vkp, P, C, Q, D)
+        for col in range(n_all):
+            for i in range(col * nz, col * nz + depth):
+                if state[i] != ACTIVE:
+                    continue
+                rate = P[sp.index[i]] + extra[i]
+                if not math.isfinite(rate):
+                    clock[2] = i
+                    return NON_FINITE
+                heat_cap = mfrac[i] * cfg.m0 * cp[i]
+                if rate != 0.0:
+                    dt = min(dt, cfg.max_dT * heat_cap / abs(rate))
+                if with_conductance and C[sp.index[i]] > 0.0:
+                    dt = min(dt, heat_cap / C[sp.index[i]])
         # energy deposited in [t, t + dt], exact pulse integral
         for a in range(n_cols):
             for b in range(col_n[a]):
@@ -275,14 +247,18 @@ def advance(t_stop, clock, h, mfrac, state, top, t_eject, v_eject, columns, is_b
             q = absorbed - latent - loss
             for b in range(col_n[a]):
                 extra[col_idx[a, b]] += col_share[a, b] * q
-        for i in range(h.size):
-            if i % nz < depth and state[i] == ACTIVE:
-                audit[SINK] += dt * sink[i]
-                m = mfrac[i] * cfg.m0
-                h[i] = h[i] + (dt * power[i] + extra[i]) / m
-                extra[i] = 0.0
-                if h[i] > COLD_ENTHALPY and i % nz + 1 > clock[3]:
-                    clock[3] = i % nz + 1
+        # update; the power into boundary particles (held at 300 K) is the boundary sink
+        sunk = min(nz, depth + reach)  # layers whose boundary particles can receive power
+        for col in range(n_all):
+            for i in range(col * nz, col * nz + sunk):
+                if state[i] == BOUNDARY:
+                    audit[SINK] += dt * P[sp.index[i]]
+                elif state[i] == ACTIVE and i - col * nz < depth:
+                    m = mfrac[i] * cfg.m0
+                    h[i] = h[i] + (dt * P[sp.index[i]] + extra[i]) / m
+                    extra[i] = 0.0
+                    if h[i] > COLD_ENTHALPY and i - col * nz + 1 > clock[3]:
+                        clock[3] = i - col * nz + 1
         # evaporation: mass leaves the top particle with its enthalpy
         for a in range(n_cols):
             if col_n[a] == 0:
@@ -317,5 +293,5 @@ def advance(t_stop, clock, h, mfrac, state, top, t_eject, v_eject, columns, is_b
         clock[0] = t + dt
         clock[1] += 1
         steps += 1
-    update_properties(h, state, mfrac, p, cfg, nz, T, k, V, cp)
+    update_properties(h, state, mfrac, p, cfg, nz, T, k, V, cp, sp, Tp, kp, Vkp)
     return OK

@@ -6,18 +6,19 @@ localrules:
 
 
 rule scene:
-    """Write the complete scene of one run (repeat it by hand: sphablate run <scene> -o out.nc)."""
+    """Write the complete scene of one run (repeat it by hand: sphablate run <scene> -o out.nc).
+
+    Runs inside the Snakemake process (no new Python per run): a local rule.
+    """
     output:
         f"{RESULTS}/scenes/{{condition}}/{{variant}}/{{tag}}.yaml",
     params:
         # the resolved scene: a change of config or card re-writes the scene and re-runs the run
         scene=lambda wc: json.dumps(run_of(wc).scene, sort_keys=True),
-    conda:
-        "../envs/sphablate.yaml"
     log:
         f"{RESULTS}/logs/scenes/{{condition}}/{{variant}}/{{tag}}.log",
-    script:
-        "../scripts/write_scene.py"
+    run:
+        write_scene(params.scene, output[0], log[0])
 
 
 rule simulate:

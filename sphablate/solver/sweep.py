@@ -1,0 +1,193 @@
+"""The conduction sweep: Eq. 8 over the fixed lattice stencil, each neighbour pair computed once.
+
+Particles never move on the lattice, so their neighbours are a fixed set of
+lattice offsets. The sweep copies T, k and V k into *padded* arrays laid out
+layer by layer (depth slowest, y fastest) with ghost cells round the box, in
+which every stencil offset is one constant shift ``d`` of the flat position.
+For each offset with d > 0 (one of each +/- pair) and each layer, one
+contiguous loop computes every pair (i, j = i + d) once:
+
+    c_ij = 4 G_ij V_i k_i V_j k_j / (k_i + k_j)        [W/K]   (Eq. 8, harmonic-mean k)
+    f_ij = c_ij (T_j - T_i)                           [W]
+    P_i += f_ij,  Q_j -= f_ij     (and C_i += c_ij, D_j += c_ij if asked for)
+
+so the power into i is P_i + Q_i (Q holds the terms where i is the second of a
+pair; two arrays so the loop has no dependence between its iterations and
+vectorises) and conduction conserves the enthalpy to round-off. Ghosts outside
+the box have V k = 0, k = 1 (so c = 0); across a symmetry plane they hold the
+mirror image's values. Removed particles are given V k = 0 as well.
+
+Threads share the layers in blocks of ``reach`` layers: a block writes only its
+own layers and the ``reach`` below, so the even blocks run together, then the
+odd ones. Every particle sums its terms in the same order whatever the number
+of threads, so results do not depend on it.
+
+The conductances C = sum_j c_ij feed only the diffusion limit of the step size;
+:func:`diffusion_may_limit` tells when that limit cannot bind, and the sweep
+then leaves them out (they cost a third of the sweep).
+"""
+
+from collections import namedtuple
+
+import numpy as np
+from numba import njit, prange
+
+from .lattice import ACTIVE
+
+#: The padded layout of one lattice (built by :func:`plan`); positions are flat padded indices.
+SweepPlan = namedtuple(
+    "SweepPlan",
+    [
+        "index",        # (N,) padded position of each particle
+        "shifts",       # (M/2,) flat shift d > 0 of each offset kept (one of each +/- pair)
+        "weights",      # (M/2,) 4 G of those offsets [1/m^(d+2)]
+        "weight_sum",   # sum of G over the whole stencil [1/m^(d+2)] (for the conductance bound)
+        "layer",        # positions per layer
+        "span",         # positions swept per layer (low mirror ghosts and the real rows)
+        "reach",        # largest |offset| in lattice steps (= the block height in layers)
+        "nz",           # layers of the lattice
+        "ghost_dst",    # (K,) layer-0 positions of mirror ghosts
+        "ghost_src",    # (K,) layer-0 positions they copy
+        "size",         # length of a padded array
+    ],
+)
+
+
+def plan(lattice):
+    """The :class:`SweepPlan` of a :class:`~sphablate.solver.lattice.Lattice`."""
+    nx, ny, nz = lattice.shape
+    offsets, G, _ = lattice.stencil
+    reach = lattice.reach
+    used = (lattice.dimension >= 2, lattice.dimension == 3)
+    low = [reach if (u and m) else 0 for u, m in zip(used, lattice.mirror)]  # mirror ghosts before the box
+    high = [reach if u else 0 for u in used]  # empty ghosts after it (they also pad the next row's start)
+    py = low[1] + ny + high[1]
+    layer = (low[0] + nx + high[0]) * py
+
+    def position(ix, iy, iz):
+        return iz * layer + (ix + low[0]) * py + (iy + low[1])
+
+    ix, iy, iz = (a.ravel() for a in np.indices(lattice.shape))
+    index = position(ix, iy, iz).astype(np.int64)
+    shift = position(offsets[:, 0], offsets[:, 1], offsets[:, 2]) - position(0, 0, 0)
+    keep = shift > 0
+    # mirror ghosts: the padded cells of layer 0 before the box on a mirrored axis
+    maps = [lattice.neighbour_map(0), lattice.neighbour_map(1)]
+    gx, gy = np.meshgrid(np.arange(-low[0], nx), np.arange(-low[1], ny), indexing="ij")
+    gx, gy = gx.ravel(), gy.ravel()
+    ghost = (gx < 0) | (gy < 0)
+    gx, gy = gx[ghost], gy[ghost]
+    sx, sy = maps[0][gx + reach], maps[1][gy + reach]
+    image = (sx >= 0) & (sy >= 0)
+    return SweepPlan(
+        index=index, shifts=shift[keep].astype(np.int64), weights=4.0 * G[keep], weight_sum=float(G.sum()),
+        layer=int(layer), span=int((low[0] + nx) * py), reach=max(reach, 1), nz=int(nz),
+        ghost_dst=position(gx[image], gy[image], 0).astype(np.int64),
+        ghost_src=position(sx[image], sy[image], 0).astype(np.int64),
+        size=int((nz + max(reach, 1) + 1) * layer),
+    )
+
+
+def padded_arrays(sweep_plan):
+    """(T, k, V k, P, C, Q, D) padded arrays: empty ghosts (k = 1, V k = 0), zero sums."""
+    n = sweep_plan.size
+    return (np.zeros(n), np.ones(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n))
+
+
+@njit(parallel=True, cache=True)
+def copy_mirror_ghosts(sp, layers, Tp, kp, Vkp):
+    """Fill the mirror ghosts of the top ``layers`` layers from their images."""
+    for la in prange(layers):
+        shift = la * sp.layer
+        for g in range(sp.ghost_dst.size):
+            dst = sp.ghost_dst[g] + shift
+            src = sp.ghost_src[g] + shift
+            Tp[dst] = Tp[src]
+            kp[dst] = kp[src]
+            Vkp[dst] = Vkp[src]
+
+
+@njit(cache=True)
+def diffusion_may_limit(dt, sp, state, mfrac, k, V, cp, m0, depth):
+    """False when no active particle of the top ``depth`` layers can have m c_p / sum_j c_ij < dt.
+
+    With k_j <= k_max and V_j <= V_max, c_ij <= 4 G_ij V_i V_max k_i k_max / (k_i + k_max)
+    (k k' / (k + k') grows with k'), so sum_j c_ij <= that bound times sum G.
+    """
+    k_max = k.max()
+    V_max = V.max()
+    scale = 4.0 * V_max * sp.weight_sum * (1.0 + 1e-12)
+    nz = sp.nz
+    for col in range(state.size // nz):
+        for i in range(col * nz, col * nz + depth):
+            if state[i] != ACTIVE:
+                continue
+            bound = scale * V[i] * k[i] * k_max / (k[i] + k_max)
+            if mfrac[i] * m0 * cp[i] < dt * bound:
+                return True
+    return False
+
+
+@njit(parallel=True, cache=True, error_model="numpy")
+def conduction(sp, depth, with_conductance, Tp, kp, Vkp, P, C, Q, D):
+    """Power P_i [W] (and conductance C_i [W/K] if asked) into every padded cell of the top layers.
+
+    Pairs with i in the top ``depth`` layers are computed; the sums are complete
+    for those layers and for the ``reach`` layers below them as far as they
+    couple to the top ones (deeper particles are at 300 K).
+    """
+    L = sp.layer
+    block = sp.reach
+    stop = min(depth + block + 1, sp.nz + block + 1) * L
+    for a in prange(stop):
+        P[a] = 0.0
+        Q[a] = 0.0
+        C[a] = 0.0
+        D[a] = 0.0
+    n_blocks = (depth + block - 1) // block
+    for phase in range(2):
+        for b in prange((n_blocks - phase + 1) // 2):
+            first = (2 * b + phase) * block
+            for la in range(first, min(depth, first + block)):
+                s = la * L
+                e = s + sp.span
+                n = e - s
+                Ti, ki, Vi, Pi, Ci = Tp[s:e], kp[s:e], Vkp[s:e], P[s:e], C[s:e]
+                for o in range(sp.shifts.size):
+                    d = sp.shifts[o]
+                    g = sp.weights[o]
+                    Tj, kj, Vj = Tp[s + d:e + d], kp[s + d:e + d], Vkp[s + d:e + d]
+                    Qj, Dj = Q[s + d:e + d], D[s + d:e + d]
+                    if with_conductance:
+                        for t in range(n):
+                            c = g * (Vi[t] * Vj[t]) / (ki[t] + kj[t])
+                            f = c * (Tj[t] - Ti[t])
+                            Pi[t] += f
+                            Qj[t] -= f
+                            Ci[t] += c
+                            Dj[t] += c
+                    else:
+                        for t in range(n):
+                            f = g * (Vi[t] * Vj[t]) / (ki[t] + kj[t]) * (Tj[t] - Ti[t])
+                            Pi[t] += f
+                            Qj[t] -= f
+    for a in prange(stop):
+        P[a] += Q[a]
+        C[a] += D[a]
+
+
+def conduction_of(sp, T, k, V, removed=None, with_conductance=True, depth=None):
+    """Power P_i [W] and conductance C_i [W/K] per particle for given fields (one sweep).
+
+    For tests and benchmarks: loads fresh padded arrays from per-particle T [K],
+    k [W/(m K)] and V (SPH volume), ``removed`` particles exchanging nothing, and
+    sweeps the top ``depth`` layers (default all).
+    """
+    Tp, kp, Vkp, P, C, Q, D = padded_arrays(sp)
+    Tp[sp.index] = T
+    keep = np.ones(T.size, bool) if removed is None else ~np.asarray(removed)
+    kp[sp.index[keep]] = k[keep]
+    Vkp[sp.index[keep]] = V[keep] * k[keep]
+    copy_mirror_ghosts(sp, sp.nz, Tp, kp, Vkp)
+    conduction(sp, sp.nz if depth is None else depth, with_conductance, Tp, kp, Vkp, P, C, Q, D)
+    return P[sp.index], C[sp.index]

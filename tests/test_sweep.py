@@ -1,0 +1,120 @@
+"""The padded fixed-stencil conduction sweep against a straightforward pair-by-pair reference.
+
+The reference gathers, for every particle and every stencil offset, the
+neighbour through the lattice's neighbour maps (mirror images across symmetry
+planes) and sums c_ij (T_j - T_i) with c_ij = 4 G V_i V_j k_i k_j / (k_i + k_j):
+Eq. 8 written the plain way, sharing no code with the sweep.
+"""
+
+import numba
+import numpy as np
+import pytest
+
+from sphablate.solver.lattice import Lattice
+from sphablate.solver.sweep import conduction_of, diffusion_may_limit, plan
+
+DX = 0.2e-6
+
+
+def reference_conduction(lat, T, k, V):
+    """(P, C) per particle by gathering every neighbour of every particle."""
+    nx, ny, nz = lat.shape
+    ix, iy, iz = (a.ravel() for a in np.indices(lat.shape))
+    maps = [lat.neighbour_map(0), lat.neighbour_map(1)]
+    pad = lat.reach
+    P, C = np.zeros(T.size), np.zeros(T.size)
+    off, G, _ = lat.stencil
+    for (ox, oy, oz), g in zip(off, G):
+        jx, jy, jz = maps[0][ix + ox + pad], maps[1][iy + oy + pad], iz + oz
+        ok = (jx >= 0) & (jy >= 0) & (jz >= 0) & (jz < nz)
+        i = np.flatnonzero(ok)
+        j = (jx[ok] * ny + jy[ok]) * nz + jz[ok]
+        c = 4.0 * g * V[i] * V[j] * k[i] * k[j] / (k[i] + k[j] + 1e-300)
+        P[i] += c * (T[j] - T[i])
+        C[i] += c
+    return P, C
+
+
+def random_fields(lat, seed):
+    rng = np.random.default_rng(seed)
+    n = lat.n_particles
+    T = 300.0 + 3000.0 * rng.random(n)
+    k = 80.0 + 160.0 * rng.random(n)
+    V = lat.particle_measure * (0.5 + 0.5 * rng.random(n))
+    removed = rng.random(n) < 0.1
+    k[removed] = 0.0
+    V[removed] = 0.0
+    return T, k, V, removed
+
+
+LATTICES = [
+    ((1, 1, 30), 1, 1.5, (False, False)),
+    ((1, 1, 30), 1, 2.0, (False, False)),
+    ((11, 1, 14), 2, 1.5, (False, False)),
+    ((12, 1, 14), 2, 1.5, (True, False)),
+    ((11, 1, 14), 2, 2.0, (True, False)),
+    ((9, 8, 12), 3, 1.5, (False, False)),
+    ((10, 10, 12), 3, 1.5, (True, True)),
+    ((9, 10, 12), 3, 1.5, (True, True)),
+    ((10, 9, 12), 3, 2.0, (True, False)),
+]
+
+
+@pytest.mark.parametrize("shape,dimension,h_over_dx,mirror", LATTICES)
+def test_sweep_equals_the_pair_by_pair_reference(shape, dimension, h_over_dx, mirror):
+    """Power and conductance of every particle to round-off, with removed particles and mirror planes."""
+    lat = Lattice(shape, DX, dimension, 2, h_over_dx, mirror)
+    T, k, V, removed = random_fields(lat, 1)
+    P_ref, C_ref = reference_conduction(lat, T, k, V)
+    P, C = conduction_of(plan(lat), T, k, V, removed)
+    keep = ~removed
+    np.testing.assert_allclose(P[keep], P_ref[keep], rtol=0, atol=1e-12 * np.abs(P_ref).max())
+    np.testing.assert_allclose(C[keep], C_ref[keep], rtol=0, atol=1e-12 * C_ref.max())
+    P_only, _ = conduction_of(plan(lat), T, k, V, removed, with_conductance=False)
+    np.testing.assert_array_equal(P_only, P)
+
+
+def test_sweep_of_the_top_layers_is_complete_there():
+    """Sweeping only the top layers gives those layers their full sums (deeper ones are at 300 K)."""
+    lat = Lattice((8, 8, 16), DX, 3, 2, 1.5, (True, True))
+    T, k, V, removed = random_fields(lat, 2)
+    depth = 5
+    P_ref, _ = reference_conduction(lat, T, k, V)
+    P, _ = conduction_of(plan(lat), T, k, V, removed, depth=depth)
+    top = (np.indices(lat.shape)[2].ravel() < depth) & ~removed
+    np.testing.assert_allclose(P[top], P_ref[top], rtol=0, atol=1e-12 * np.abs(P_ref).max())
+
+
+def test_sweep_conserves_enthalpy_and_is_thread_count_invariant():
+    """Pair terms cancel (sum P = 0 to round-off); 1 and 2 threads give bitwise equal sums."""
+    lat = Lattice((14, 14, 20), DX, 3, 2, 1.5)
+    T, k, V, removed = random_fields(lat, 3)
+    threads = numba.get_num_threads()
+    try:
+        numba.set_num_threads(1)
+        one = conduction_of(plan(lat), T, k, V, removed)
+        numba.set_num_threads(min(2, numba.config.NUMBA_NUM_THREADS))
+        two = conduction_of(plan(lat), T, k, V, removed)
+    finally:
+        numba.set_num_threads(threads)
+    np.testing.assert_array_equal(one[0], two[0])
+    np.testing.assert_array_equal(one[1], two[1])
+    assert abs(one[0].sum()) < 1e-12 * np.abs(one[0]).sum()
+
+
+@pytest.mark.parametrize("uniform", [True, False])
+def test_conductance_bound_never_hides_a_binding_diffusion_limit(uniform):
+    """diffusion_may_limit is True whenever min m c_p / C < dt; on a uniform lattice the bound is tight."""
+    lat = Lattice((10, 10, 12), DX, 3, 2, 1.5, (True, True))
+    T, k, V, removed = random_fields(lat, 4)
+    if uniform:
+        k[:], V[:], removed[:] = 200.0, lat.particle_measure, False
+    state = np.where(removed, 2, 0).astype(np.int8)
+    m0, cp = 2700.0 * lat.particle_measure, np.full(T.size, 900.0)
+    mfrac = np.ones(T.size)
+    _, C = conduction_of(plan(lat), T, k, V, removed)
+    limit = np.min(m0 * cp[~removed] / C[~removed])
+    sp = plan(lat)
+    nz = lat.shape[2]
+    assert diffusion_may_limit(limit * 1.0001, sp, state, mfrac, k, V, cp, m0, nz)
+    assert not diffusion_may_limit(limit * (0.9999 if uniform else 0.2), sp, state, mfrac, k, V, cp, m0, nz)
