@@ -10,6 +10,7 @@ import numba
 import numpy as np
 import pytest
 
+from sphablate.solver import simulate
 from sphablate.solver.lattice import Lattice
 from sphablate.solver.sweep import conduction_of, diffusion_may_limit, plan
 
@@ -118,3 +119,23 @@ def test_conductance_bound_never_hides_a_binding_diffusion_limit(uniform):
     nz = lat.shape[2]
     assert diffusion_may_limit(limit * 1.0001, sp, state, mfrac, k, V, cp, m0, nz)
     assert not diffusion_may_limit(limit * (0.9999 if uniform else 0.2), sp, state, mfrac, k, V, cp, m0, nz)
+
+
+def test_diffusion_limited_steps_use_the_conductance_sums(make_scene, pure_conduction):
+    """At 0.05 um with a coarse maximum step the diffusion limit binds: the sums are computed and the
+    surface temperature matches a run whose maximum step is far below that limit.
+
+    With the paper's 5e-12 s maximum step at 0.2 um the limit is ~30x above dt and no step needs them.
+    """
+    def scene(max_dt):
+        return make_scene(domain={"dimension": 1, "size_um": [4.0], "spacing_um": 0.05},
+                          laser={"fluence_J_cm2": 0.5, "pulse_duration_ns": 10.0},
+                          physics=pure_conduction, numerics={"max_time_step_s": max_dt, "max_temperature_change_K": 1e3},
+                          output={"history_interval_ns": 0.5})
+    coarse, fine = simulate(scene(1e-10)), simulate(scene(1e-12))
+    assert coarse.attrs["n_steps_with_conductance"] > 0.9 * coarse.attrs["n_steps"]
+    assert fine.attrs["n_steps_with_conductance"] == 0
+    rise = coarse.surface_temperature.values - 300.0
+    np.testing.assert_allclose(rise, fine.surface_temperature.values - 300.0, rtol=0.01, atol=0.01 * rise.max())
+    paper = make_scene(domain={"dimension": 1, "size_um": [4.0]}, laser={"fluence_J_cm2": 0.5})
+    assert simulate(paper).attrs["n_steps_with_conductance"] == 0

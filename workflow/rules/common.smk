@@ -8,8 +8,6 @@ from snakemake.utils import validate
 from sphablate import study as _study
 from sphablate import convergence as _convergence
 
-from sphablate.io import write_text_atomic
-from sphablate.scene import Scene
 from sphablate.study import EVOLUTION, make_ablation_plan, make_plan
 
 
@@ -44,13 +42,6 @@ EVOLUTION_FIGURES = {
 }
 DEPTH_FIGURES = {f"{fig['name']}_depth_vs_fluence": fig for fig in PLAN.depth_figures}
 
-
-
-def write_scene(scene_json, path, log):
-    """Validate a run's resolved scene and write it as commented YAML (atomically), noting it in the log."""
-    scene = Scene.from_dict(json.loads(scene_json))
-    write_text_atomic(scene.to_yaml(), path)
-    write_text_atomic(f"wrote {path}: {scene!r}\n", log)
 
 
 def run_of(wildcards):

@@ -6,19 +6,19 @@ localrules:
 
 
 rule scene:
-    """Write the complete scene of one run (repeat it by hand: sphablate run <scene> -o out.nc).
-
-    Runs inside the Snakemake process (no new Python per run): a local rule.
-    """
+    """Write the complete scene of one run (repeat it by hand: sphablate run <scene> -o out.nc)."""
     output:
         f"{RESULTS}/scenes/{{condition}}/{{variant}}/{{tag}}.yaml",
     params:
         # the resolved scene: a change of config or card re-writes the scene and re-runs the run
         scene=lambda wc: json.dumps(run_of(wc).scene, sort_keys=True),
+    conda:
+        "../envs/sphablate.yaml"
     log:
         f"{RESULTS}/logs/scenes/{{condition}}/{{variant}}/{{tag}}.log",
-    run:
-        write_scene(params.scene, output[0], log[0])
+    # a script, not a run: directive (Snakemake spawns a whole workflow process for each run: job)
+    script:
+        "../scripts/write_scene.py"
 
 
 rule simulate:
