@@ -149,6 +149,77 @@ def surface_shares(c, top, offsets, G, r, xmap, ymap, state, mfrac, V, cfg, idx,
     return n
 
 
+@njit(parallel=True, cache=True)
+def surface_rates(t, columns, top, T, state, mfrac, V, offsets, G, r, xmap, ymap, p, cfg,
+                  col_R, col_mdot, col_loss, col_n, col_idx, col_share, extra):
+    """Per irradiated column at time t: reflectivity, evaporation flux, heat loss and the particles
+    sharing the surface energy (col_*), and the surface power at t added to ``extra`` [W]."""
+    nz = cfg.nz
+    last = nz - cfg.boundary_layers
+    I_t = intensity(t, cfg.fluence, cfg.duration)
+    for a in prange(columns.size):
+        c = columns[a]
+        col_n[a] = 0
+        if top[c] >= last:
+            continue
+        i = c * nz + top[c]
+        Ts = T[i]
+        col_R[a] = reflectivity(Ts, cfg.wavelength, cfg.solid_reflectivity, cfg.fresnel, p)
+        col_mdot[a] = evaporation_flux(Ts, p) if (cfg.evaporation and Ts >= p.melting_point) else 0.0
+        col_loss[a] = heat_loss_flux(Ts, p) * cfg.area if cfg.heat_loss else 0.0
+        col_n[a] = surface_shares(c, top[c], offsets, G, r, xmap, ymap, state, mfrac, V, cfg, col_idx[a],
+                                  col_share[a])
+        q = (1.0 - col_R[a]) * I_t * cfg.area - p.latent_heat_vaporisation * col_mdot[a] * cfg.area - col_loss[a]
+        for b in range(col_n[a]):
+            extra[col_idx[a, b]] += col_share[a, b] * q
+
+
+@njit(parallel=True, cache=True)
+def step_limits(dt, state, mfrac, cp, P, C, extra, index, with_conductance, cfg, depth, col_dt, col_bad):
+    """Per lattice column, the smallest of dt, the |dT| limits and (if computed) the diffusion limits
+    of its active particles in the top ``depth`` layers, into col_dt; col_bad = a particle with a
+    NaN/Inf rate, or -1."""
+    nz = cfg.nz
+    for col in prange(cfg.nx * cfg.ny):
+        limit = dt
+        col_bad[col] = -1
+        for i in range(col * nz, col * nz + depth):
+            if state[i] != ACTIVE:
+                continue
+            rate = P[index[i]] + extra[i]
+            if not math.isfinite(rate):
+                col_bad[col] = i
+                break
+            heat_cap = mfrac[i] * cfg.m0 * cp[i]
+            if rate != 0.0:
+                limit = min(limit, cfg.max_dT * heat_cap / abs(rate))
+            if with_conductance and C[index[i]] > 0.0:
+                limit = min(limit, heat_cap / C[index[i]])
+        col_dt[col] = limit
+
+
+@njit(parallel=True, cache=True)
+def update_enthalpy(dt, h, state, mfrac, P, extra, index, cfg, depth, sunk, col_sink, col_heated):
+    """h_i += (dt P_i + Q_i) / m_i for the active particles of the top ``depth`` layers (extra = Q, then
+    cleared); per column, the energy into its boundary particles of the top ``sunk`` layers
+    (col_sink [J]) and the number of top layers holding a particle warmer than COLD_ENTHALPY."""
+    nz = cfg.nz
+    for col in prange(cfg.nx * cfg.ny):
+        sink = 0.0
+        heated = 0
+        for iz in range(sunk):
+            i = col * nz + iz
+            if state[i] == BOUNDARY:
+                sink += dt * P[index[i]]
+            elif state[i] == ACTIVE and iz < depth:
+                h[i] = h[i] + (dt * P[index[i]] + extra[i]) / (mfrac[i] * cfg.m0)
+                extra[i] = 0.0
+                if h[i] > COLD_ENTHALPY:
+                    heated = iz + 1
+        col_sink[col] = sink
+        col_heated[col] = heated
+
+
 @njit(cache=True)
 def advance(t_stop, clock, h, mfrac, state, top, t_eject, v_eject, columns, offsets, G, r, xmap, ymap, p, cfg,
             T, k, V, cp, sp, padded, audit, max_steps):
@@ -174,6 +245,11 @@ def advance(t_stop, clock, h, mfrac, state, top, t_eject, v_eject, columns, offs
     col_share = np.zeros((n_cols, 3))
     extra = np.zeros(h.size)
     dm_top = np.zeros(n_cols)
+    # per lattice column (filled in parallel, reduced in column order: thread-count invariant)
+    col_dt = np.zeros(n_all)
+    col_bad = np.zeros(n_all, dtype=np.int64)
+    col_sink = np.zeros(n_all)
+    col_heated = np.zeros(n_all, dtype=np.int64)
     T_pe = p.phase_explosion_fraction * p.critical_temperature
     reach = sp.reach
     for i in range(h.size):  # the heated depth of the state as handed in
@@ -188,22 +264,8 @@ def advance(t_stop, clock, h, mfrac, state, top, t_eject, v_eject, columns, offs
         depth = min(nz, heated + reach)
         update_properties(h, state, mfrac, p, cfg, depth, T, k, V, cp, sp, Tp, kp, Vkp)
         # surface rates at time t (for the step size)
-        I_t = intensity(t, cfg.fluence, cfg.duration)
-        for a in range(n_cols):
-            c = columns[a]
-            col_n[a] = 0
-            if top[c] >= last:
-                continue
-            i = c * nz + top[c]
-            Ts = T[i]
-            col_R[a] = reflectivity(Ts, cfg.wavelength, cfg.solid_reflectivity, cfg.fresnel, p)
-            col_mdot[a] = evaporation_flux(Ts, p) if (cfg.evaporation and Ts >= p.melting_point) else 0.0
-            col_loss[a] = heat_loss_flux(Ts, p) * cfg.area if cfg.heat_loss else 0.0
-            col_n[a] = surface_shares(c, top[c], offsets, G, r, xmap, ymap, state, mfrac, V, cfg, col_idx[a],
-                                      col_share[a])
-            q = (1.0 - col_R[a]) * I_t * cfg.area - p.latent_heat_vaporisation * col_mdot[a] * cfg.area - col_loss[a]
-            for b in range(col_n[a]):
-                extra[col_idx[a, b]] += col_share[a, b] * q
+        surface_rates(t, columns, top, T, state, mfrac, V, offsets, G, r, xmap, ymap, p, cfg,
+                      col_R, col_mdot, col_loss, col_n, col_idx, col_share, extra)
         # step size: the limits known before the sweep, then the temperature-change and diffusion limits
         dt = min(cfg.max_dt, t_stop - t)
         for a in range(n_cols):
@@ -212,19 +274,12 @@ def advance(t_stop, clock, h, mfrac, state, top, t_eject, v_eject, columns, offs
         with_conductance = diffusion_may_limit(dt, sp, state, mfrac, k, V, cp, cfg.m0, depth)
         clock[4] += with_conductance
         conduction(sp, depth, with_conductance, Tp, kp, Vkp, P, C, Q, D)
-        for col in range(n_all):
-            for i in range(col * nz, col * nz + depth):
-                if state[i] != ACTIVE:
-                    continue
-                rate = P[sp.index[i]] + extra[i]
-                if not math.isfinite(rate):
-                    clock[2] = i
-                    return NON_FINITE
-                heat_cap = mfrac[i] * cfg.m0 * cp[i]
-                if rate != 0.0:
-                    dt = min(dt, cfg.max_dT * heat_cap / abs(rate))
-                if with_conductance and C[sp.index[i]] > 0.0:
-                    dt = min(dt, heat_cap / C[sp.index[i]])
+        step_limits(dt, state, mfrac, cp, P, C, extra, sp.index, with_conductance, cfg, depth, col_dt, col_bad)
+        for col in range(n_all):  # in column order: the first bad particle, as a serial scan would find
+            if col_bad[col] >= 0:
+                clock[2] = col_bad[col]
+                return NON_FINITE
+            dt = min(dt, col_dt[col])
         # energy deposited in [t, t + dt], exact pulse integral
         for a in range(n_cols):
             for b in range(col_n[a]):
@@ -248,17 +303,11 @@ def advance(t_stop, clock, h, mfrac, state, top, t_eject, v_eject, columns, offs
             for b in range(col_n[a]):
                 extra[col_idx[a, b]] += col_share[a, b] * q
         # update; the power into boundary particles (held at 300 K) is the boundary sink
-        sunk = min(nz, depth + reach)  # layers whose boundary particles can receive power
+        update_enthalpy(dt, h, state, mfrac, P, extra, sp.index, cfg, depth, min(nz, depth + reach), col_sink,
+                        col_heated)
         for col in range(n_all):
-            for i in range(col * nz, col * nz + sunk):
-                if state[i] == BOUNDARY:
-                    audit[SINK] += dt * P[sp.index[i]]
-                elif state[i] == ACTIVE and i - col * nz < depth:
-                    m = mfrac[i] * cfg.m0
-                    h[i] = h[i] + (dt * P[sp.index[i]] + extra[i]) / m
-                    extra[i] = 0.0
-                    if h[i] > COLD_ENTHALPY and i - col * nz + 1 > clock[3]:
-                        clock[3] = i - col * nz + 1
+            audit[SINK] += col_sink[col]
+            clock[3] = max(clock[3], col_heated[col])
         # evaporation: mass leaves the top particle with its enthalpy
         for a in range(n_cols):
             if col_n[a] == 0:
