@@ -6,6 +6,7 @@ import os
 from snakemake.utils import validate
 
 from sphablate import study as _study
+from sphablate import _cache
 from sphablate import convergence as _convergence
 
 from sphablate.study import EVOLUTION, make_ablation_plan, make_plan
@@ -28,6 +29,9 @@ REPORTS = f"reports/{STUDY}"
 # One numba cache for every job, so compilation is paid once; relative to the working
 # directory, which local and cluster jobs share (no absolute path: the clone may move).
 NUMBA_CACHE = config.get("numba_cache_dir", ".numba_cache")
+# the digest that keys the compiled kernels, for workflow/scripts/numba_warmup.sh (the jobs inherit
+# the environment; an environment variable, not a param, so a source edit does not re-run results)
+os.environ["SPHABLATE_SOURCE_DIGEST"] = _cache.source_digest()
 _THREADS = {"1d": 1, "2d": 2, "3d": 2, **(config.get("threads") or {})}
 THREADS = {int(key[0]): value for key, value in _THREADS.items()}
 

@@ -12,8 +12,9 @@
 set -euo pipefail
 cache="$1"
 mkdir -p "$cache"
-# sphablate keys its compiled kernels by this digest of its sources (sphablate/_cache.py)
-hash="$(SPHABLATE_CACHE_DIR="$cache" python -c 'from sphablate._cache import source_digest; print(source_digest())')"
+# sphablate keys its compiled kernels by this digest of its sources (sphablate/_cache.py); the
+# Snakefile computes it once and exports it (a Python start per job costs ~0.5 s)
+hash="${SPHABLATE_SOURCE_DIGEST:-$(python -c 'from sphablate._cache import source_digest; print(source_digest())')}"
 stamp="$cache/sphablate-warm-$hash"
 [ -e "$stamp" ] && exit 0
 
