@@ -29,9 +29,10 @@ REPORTS = f"reports/{STUDY}"
 # One numba cache for every job, so compilation is paid once; relative to the working
 # directory, which local and cluster jobs share (no absolute path: the clone may move).
 NUMBA_CACHE = config.get("numba_cache_dir", ".numba_cache")
-# the digest that keys the compiled kernels, for workflow/scripts/numba_warmup.sh (the jobs inherit
-# the environment; an environment variable, not a param, so a source edit does not re-run results)
-os.environ["SPHABLATE_SOURCE_DIGEST"] = _cache.source_digest()
+# the digest that keys the compiled kernels, for workflow/scripts/numba_warmup.sh: set here (every
+# job, local or on a cluster node, parses this file and inherits it), not read from the user; an
+# environment variable, not a param, so a source edit does not re-run finished results
+os.environ.update(SPHABLATE_SOURCE_DIGEST=_cache.source_digest())
 _THREADS = {"1d": 1, "2d": 2, "3d": 2, **(config.get("threads") or {})}
 THREADS = {int(key[0]): value for key, value in _THREADS.items()}
 
