@@ -39,9 +39,8 @@ from ..physics.losses import heat_loss_flux
 from ..physics.optics import reflectivity
 from ..physics.removal import ejection_velocity, evaporation_flux
 from ..physics.thermo import conductivity, density, heat_capacity, temperature
+from .lattice import ACTIVE, BOUNDARY, EJECTED, EVAPORATED
 from .sweep import conduction, copy_mirror_ghosts, diffusion_may_limit
-
-ACTIVE, BOUNDARY, EJECTED, EVAPORATED = 0, 1, 2, 3
 
 #: Scalars and switches of one run, SI units.
 StepConfig = namedtuple(

@@ -130,7 +130,7 @@ def diffusion_may_limit(dt, sp, state, mfrac, k, V, cp, m0, depth):
 
 @njit(parallel=True, cache=True, error_model="numpy")
 def conduction(sp, depth, with_conductance, Tp, kp, Vkp, P, C, Q, D):
-    """Power P_i [W] (and conductance C_i [W/K] if asked) into every padded cell of the top layers.
+    """Power P_i [W] (and conductance C_i [W/K] if asked; else C is left as it was) into the top layers.
 
     Pairs with i in the top ``depth`` layers are computed; the sums are complete
     for those layers and for the ``reach`` layers below them as far as they
@@ -138,12 +138,13 @@ def conduction(sp, depth, with_conductance, Tp, kp, Vkp, P, C, Q, D):
     """
     L = sp.layer
     block = sp.reach
-    stop = min(depth + block + 1, sp.nz + block + 1) * L
+    stop = (depth + block + 1) * L  # every cell a pair of the top layers can reach (depth <= nz)
     for a in prange(stop):
         P[a] = 0.0
         Q[a] = 0.0
-        C[a] = 0.0
-        D[a] = 0.0
+        if with_conductance:
+            C[a] = 0.0
+            D[a] = 0.0
     n_blocks = (depth + block - 1) // block
     for phase in range(2):
         for b in prange((n_blocks - phase + 1) // 2):
@@ -173,7 +174,8 @@ def conduction(sp, depth, with_conductance, Tp, kp, Vkp, P, C, Q, D):
                             Qj[t] -= f
     for a in prange(stop):
         P[a] += Q[a]
-        C[a] += D[a]
+        if with_conductance:
+            C[a] += D[a]
 
 
 def conduction_of(sp, T, k, V, removed=None, with_conductance=True, depth=None):
