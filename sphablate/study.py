@@ -215,6 +215,15 @@ class Plan:
         return [str(card.path) for card in self.cards.values()]
 
 
+def _dataset_laser(card: Card, options: dict, dataset: str) -> tuple[str, dict, dict]:
+    """(condition name, laser section from the card, the dataset's own ``options.scene``, undotted)."""
+    own_scene = _undot((options.get(dataset) or {}).get("scene") or {})
+    laser = {"wavelength_nm": card.wavelength_nm, "pulse_duration_ns": card.pulse_duration_ns}
+    if card.solid_reflectivity is not None:
+        laser["solid_reflectivity"] = card.solid_reflectivity
+    return condition_id(card, own_scene), laser, own_scene
+
+
 def _check_name(kind: str, name: str) -> None:
     if not isinstance(name, str) or not _NAME.match(name) or name == EVOLUTION and kind == "variant":
         raise StudyError(f"{kind} name {name!r}: letters, digits, _ and - only"
@@ -294,11 +303,7 @@ def make_plan(config: dict, basedir: str | Path = ".") -> Plan:
     for dataset in ids:
         card = cards[dataset]
         opts = options.get(dataset) or {}
-        own_scene = _undot(opts.get("scene") or {})
-        condition = condition_id(card, own_scene)
-        laser = {"wavelength_nm": card.wavelength_nm, "pulse_duration_ns": card.pulse_duration_ns}
-        if card.solid_reflectivity is not None:
-            laser["solid_reflectivity"] = card.solid_reflectivity
+        condition, laser, own_scene = _dataset_laser(card, options, dataset)
         base = _merge(_merge(_merge(common, {"laser": laser}), resolution), own_scene)
         points = card.points()
         grid = fluence_grid(card, opts.get("fluence_points", n_default),
@@ -591,11 +596,7 @@ def make_ablation_plan(config: dict, plan: Plan | None = None, basedir: str | Pa
     entries, pairs, used = [], [], set()
     for dataset in ids:
         card = all_cards[dataset]
-        own_scene = _undot((options.get(dataset) or {}).get("scene") or {})
-        condition = condition_id(card, own_scene)
-        laser = {"wavelength_nm": card.wavelength_nm, "pulse_duration_ns": card.pulse_duration_ns}
-        if card.solid_reflectivity is not None:
-            laser["solid_reflectivity"] = card.solid_reflectivity
+        condition, laser, own_scene = _dataset_laser(card, options, dataset)
         base = _merge(_merge(_merge(common, {"laser": laser}), resolution), own_scene)
         grid = ablation_fluences(card, n_points, card.points()["fluence_J_cm2"].tolist(),
                                  include_measured, extra.get(dataset, ()))
@@ -634,7 +635,7 @@ def make_ablation_plan(config: dict, plan: Plan | None = None, basedir: str | Pa
 RUN_BASELINE_MB = 300
 #: two Snakemake processes wrap each job on a cluster (batch script and job step) [MB]
 JOB_WRAPPER_MB = 500
-#: per particle: state arrays, neighbour pairs (~40 per particle in 3D), work arrays [bytes]
+#: per particle: state, work and padded sweep arrays (~150 B counted for the paper box), generous [bytes]
 BYTES_PER_PARTICLE = 2000
 #: per particle and snapshot: 6 float64 fields, ~3 copies (solver, dataset, netCDF write) [bytes]
 BYTES_PER_PARTICLE_SNAPSHOT = 6 * 8 * 3
@@ -754,11 +755,7 @@ def make_speed_accuracy_plan(config: dict, plan: Plan | None = None, basedir: st
         if name in names:
             raise StudyError(f"speed_accuracy.scenes: duplicate name {name!r}")
         names.append(name)
-        own_scene = _undot((options.get(dataset) or {}).get("scene") or {})
-        condition = condition_id(card, own_scene)
-        laser = {"wavelength_nm": card.wavelength_nm, "pulse_duration_ns": card.pulse_duration_ns}
-        if card.solid_reflectivity is not None:
-            laser["solid_reflectivity"] = card.solid_reflectivity
+        condition, laser, own_scene = _dataset_laser(card, options, dataset)
         fluence = round(float(item["fluence_J_cm2"]), FLUENCE_DECIMALS)
         scene0 = _merge(_merge(_merge(_merge(common, {"laser": laser}), own_scene), extra_scene),
                         _undot(item.get("scene") or {}))
