@@ -9,7 +9,10 @@ Measures, at each thread count, on the 29,952-particle lattice of the paper
   property update;
 - the wall time of whole runs (compile excluded: each run once to warm, then timed)
   of 10 ns / 515 nm / 7.5 J/cm2 and 35 ns / 1064 nm / 46.5 J/cm2, unreduced (the whole
-  box) and with the default reductions.
+  box) and with the default reductions;
+- a whole 1D column run as the uncertainty study runs it (10 ns / 515 nm / 7.5 J/cm2, the
+  study's step cap 5e-11 s; median of --repeats) with the default history (end / 500) and with
+  20 history points, and from the two the cost of one history record.
 
 Usage::
 
@@ -77,6 +80,24 @@ def run_figures(scene):
             "ablation_depth_um": float(ds["ablation_depth"]) * 1e6}
 
 
+#: the uncertainty study's runs: a 1D column of the paper box at the study's step cap
+COLUMN = {"domain.dimension": 1, "domain.size_um": [10.4], "numerics.max_time_step_s": 5e-11}
+
+
+def column_figures(repeats):
+    """Median s of a whole 1D column run with the default history and with 20 records; s per record."""
+    figures = {}
+    for label, interval in (("default_history", None), ("history_20", 0.5)):
+        scene = Scene.defaults().with_updates({**COLUMN, "output.history_interval_ns": interval})
+        records = simulate(scene)["time"].size
+        figures[f"column_run_{label}_s"] = _median_time(lambda s=scene: simulate(s), repeats)
+        figures[f"column_run_{label}_records"] = records
+    extra = figures["column_run_default_history_records"] - figures["column_run_history_20_records"]
+    figures["history_record_ms"] = (figures["column_run_default_history_s"]
+                                    - figures["column_run_history_20_s"]) / extra * 1e3
+    return figures
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--threads", type=int, nargs="+", default=[1, 2], help="numba thread counts to measure")
@@ -108,6 +129,7 @@ def main(argv=None):
                                      ("reduced", reduced)):
                     entry[f"run_{name}_{label}"] = run_figures(scene)
         result["by_threads"][str(threads)] = entry
+    result["column_run"] = column_figures(max(5, args.repeats // 5))
     print(json.dumps(result, indent=2))
 
 

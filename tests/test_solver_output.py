@@ -1,6 +1,7 @@
 """The run's netCDF: every contract variable, CF attributes, provenance, snapshots."""
 
 import numpy as np
+import pytest
 import xarray as xr
 
 from sphablate.io import write_netcdf_atomic
@@ -100,3 +101,32 @@ def test_peak_surface_temperature_is_the_maximum_over_every_step():
     assert float(ds["depth_phase_explosion"]) > 0
     assert float(ds["peak_surface_temperature"]) >= 0.91 * ds.attrs["critical_temperature_K"]
     assert float(ds["peak_surface_temperature"]) >= float(ds["surface_temperature"].max())
+
+
+def test_recorded_depths_and_probes_follow_their_definitions():
+    """The compiled diagnostics against the definitions written out in NumPy: depth = dx per removed
+    particle + dx (1 - f) of the surface particle, its phase-explosion part dx sum f of the ejected
+    ones; probe temperatures the axis mean of the layer."""
+    from sphablate.solver import diagnostics
+    from sphablate.solver.lattice import ACTIVE, EVAPORATED
+
+    rng = np.random.default_rng(7)
+    nz, n_cols, dx = 12, 5, 0.2e-6
+    top = np.array([0, 3, 7, 12, 5])
+    state = np.full(n_cols * nz, ACTIVE, dtype=np.int8)
+    mfrac = rng.uniform(0.2, 1.0, n_cols * nz)
+    for c, t in enumerate(top):
+        state[c * nz:c * nz + t] = rng.choice([EJECTED, EVAPORATED], size=t)
+    cols = np.array([4, 1, 3], dtype=np.int64)
+    total, pe, evap, layers = diagnostics.column_depths(cols, dx, nz, state, mfrac, top)
+    for a, c in enumerate(cols):
+        s, f = state[c * nz:(c + 1) * nz], mfrac[c * nz:(c + 1) * nz]
+        partial = 1.0 - f[top[c]] if top[c] < nz else 0.0
+        assert total[a] == pytest.approx(dx * (np.count_nonzero(s != ACTIVE) + partial), rel=1e-14)
+        assert pe[a] == pytest.approx(dx * f[s == EJECTED].sum(), rel=1e-14)
+        assert evap[a] == pytest.approx(total[a] - pe[a], rel=1e-14)
+        assert layers[a] == pytest.approx(dx * np.count_nonzero(s == EJECTED), rel=1e-14)
+    T = rng.uniform(300.0, 3000.0, n_cols * nz)
+    probe_layers = np.array([0, 4, 11], dtype=np.int64)
+    expected = T.reshape(n_cols, nz)[cols][:, probe_layers].mean(axis=0)
+    assert np.allclose(diagnostics.probe_temperatures(cols, probe_layers, nz, T), expected, rtol=1e-14, atol=0)

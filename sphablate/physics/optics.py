@@ -117,6 +117,15 @@ def reflectivity(T, wavelength, solid_value, fresnel, p):
 
 
 @njit(cache=True)
+def lowest_reflectivity(T, wavelength, solid_value, fresnel, p):
+    """The smallest reflectivity R(T) over the temperatures T [K] (array)."""
+    lowest = math.inf
+    for value in T:
+        lowest = min(lowest, reflectivity(value, wavelength, solid_value, fresnel, p))
+    return lowest
+
+
+@njit(cache=True)
 def absorption_coefficient(T, wavelength, p):
     """Optical absorption coefficient alpha = 4 pi n_I / lambda [1/m] (Eq. 20)."""
     return 4.0 * math.pi * refractive_index(T, wavelength, p).imag / wavelength

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..physics.optics import reflectivity
+from ..physics.optics import lowest_reflectivity
 
 DEPTH_REACH = 6.0  # erfc(3) = 2e-5: the sink's influence on the surface is far below that
 LATERAL_REACH = 3.0  # the axis sees the sides' cooling at the erfc(1.5) = 3 % level at most
@@ -56,8 +56,8 @@ def max_recession(scene, material, solid_reflectivity):
     wavelength = d["laser"]["wavelength_nm"] * 1e-9
     T = np.linspace(300.0, material.critical_temperature, 2000)
     fresnel = d["physics"]["fresnel_reflectivity"]
-    R = [reflectivity(t, wavelength, solid_reflectivity, fresnel, material.params) for t in T]
-    absorbed = (1.0 - min(R)) * d["laser"]["fluence_J_cm2"] * 1e4
+    R_min = lowest_reflectivity(T, wavelength, solid_reflectivity, fresnel, material.params)
+    absorbed = (1.0 - R_min) * d["laser"]["fluence_J_cm2"] * 1e4
     costs = []
     if d["physics"]["phase_explosion"]:
         costs.append(float(material.enthalpy(material.phase_explosion_temperature)))

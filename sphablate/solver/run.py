@@ -11,10 +11,9 @@ import numpy as np
 from .. import __version__, materials
 from ..errors import SimulationError, SphablateWarning
 from ..physics.laser import intensity
-from ..physics.optics import reflectivity
-from . import output, reduction, resources, state, sweep
-from .lattice import ACTIVE, EJECTED, EVAPORATED, Lattice
-from .step import OK, StepConfig, advance, surface_temperature, update_properties
+from . import diagnostics, output, reduction, resources, state, sweep
+from .lattice import ACTIVE, EJECTED, Lattice
+from .step import OK, StepConfig, advance, update_properties
 
 STEPS_PER_CALL = 500  # steps between progress reports
 #: most particles of a column that share the laser energy with laser_absorption: beer_lambert (at
@@ -107,6 +106,7 @@ class Run:
         advance(0.0, 0.0, 0, self.cfg, mat.params, self.sweep, self.particles, self.fields, self.stencil, self.columns,
                 self.padded, self.partials, self.clock, self.audit)
         self.axis_surface()
+        self.record(self.probe_layers([0.0]))
         intensity(0.0, self.cfg.fluence, self.cfg.duration)
         #: [s] building the run: compiling or loading the kernels, the material, the reductions (not part of
         #: the run's wall time)
@@ -153,25 +153,11 @@ class Run:
     # ----------------------------------------------------------------- diagnostics
     def column_depths(self, columns=None):
         """(total, phase-explosion, evaporation, phase-explosion layers) depth [m] of the given columns
-        (default: the beam axis).
-
-        Depth from the initial surface to the current surface: dx per removed particle plus
-        dx (1 - f) for the surface particle of mass fraction f. The phase-explosion part is dx
-        times the mass fractions the ejected particles still had (what evaporated from them first
-        is evaporation's); the layers variant counts each ejected particle as a whole dx.
-        """
+        (default: the beam axis); see :func:`.diagnostics.column_depths`."""
         lat = self.lattice
-        cols = lat.axis_columns if columns is None else columns
-        nz = lat.shape[2]
-        flags = self.particles.state.reshape(-1, nz)[cols]
-        mfrac = self.particles.mfrac.reshape(-1, nz)[cols]
-        ejected = flags == EJECTED
-        n_removed = ejected.sum(axis=1) + (flags == EVAPORATED).sum(axis=1)
-        top = self.columns.top[cols]
-        partial = np.where(top < nz, 1.0 - mfrac[np.arange(len(cols)), np.minimum(top, nz - 1)], 0.0)
-        total = lat.spacing * (n_removed + partial)
-        pe = lat.spacing * np.where(ejected, mfrac, 0.0).sum(axis=1)
-        return total, pe, total - pe, lat.spacing * ejected.sum(axis=1)
+        cols = lat.axis_columns if columns is None else np.asarray(columns, dtype=np.int64)
+        return diagnostics.column_depths(cols, lat.spacing, lat.shape[2], self.particles.state,
+                                         self.particles.mfrac, self.columns.top)
 
     @property
     def depth_limited_by_box(self):
@@ -190,22 +176,28 @@ class Run:
     def axis_surface(self):
         """(temperature [K], reflectivity) of the surface on the beam axis (means over the axis columns), the
         temperature as the surface physics takes it (``numerics.surface_temperature``)."""
-        nz = self.lattice.shape[2]
-        last = nz - self.lattice.boundary_layers
-        ps = self.particles
-        T = np.array([surface_temperature(c * nz + min(t, nz - 1), t + 1 < last, self.cfg, self.material.params,
-                                          ps.mfrac, ps.state, self.fields.T)
-                      for c, t in zip(self.lattice.axis_columns, self.columns.top[self.lattice.axis_columns])])
-        R = [reflectivity(float(x), self.wavelength, self.solid_reflectivity, self.cfg.fresnel, self.material.params)
-             for x in T]
-        return float(T.mean()), float(np.mean(R))
+        return diagnostics.axis_surface(self.lattice.axis_columns, self.cfg, self.material.params, self.particles,
+                                        self.fields, self.columns)
+
+    def probe_layers(self, depths_m):
+        """Layer index of the particles whose layer starts at each initial depth [m] (clipped to the box)."""
+        nz = self.cfg.nz
+        return np.clip(np.rint(np.asarray(depths_m, dtype=float) / self.lattice.spacing).astype(np.int64), 0, nz - 1)
 
     def probe_temperatures(self, depths_m):
-        """Temperature [K] of the axis particles whose layer starts at each initial depth."""
-        nz = self.lattice.shape[2]
-        layers = np.clip(np.rint(np.asarray(depths_m) / self.lattice.spacing).astype(int), 0, nz - 1)
-        cols = self.lattice.axis_columns
-        return np.array([self.fields.T[cols * nz + layer].mean() for layer in layers])
+        """Temperature [K] of the axis particles whose layer starts at each initial depth [m]."""
+        return diagnostics.probe_temperatures(self.lattice.axis_columns, self.probe_layers(depths_m), self.cfg.nz,
+                                              self.fields.T)
+
+    def record(self, probe_layers):
+        """One history point now: time [s], mean axis depth [m], axis surface temperature [K] and
+        reflectivity, incident intensity [W/m2], temperatures [K] at the ``probe_layers``."""
+        cols, nz = self.lattice.axis_columns, self.cfg.nz
+        depth = diagnostics.column_depths(cols, self.lattice.spacing, nz, self.particles.state, self.particles.mfrac,
+                                          self.columns.top)[0].mean()
+        Ts, R = self.axis_surface()
+        return (self.time, float(depth), Ts, R, intensity(self.time, self.cfg.fluence, self.cfg.duration),
+                diagnostics.probe_temperatures(cols, probe_layers, nz, self.fields.T))
 
     def enthalpy_inventory(self):
         """sum m_i h_i over particles still in the target [J per unit lateral measure]."""
@@ -247,7 +239,7 @@ def output_schedule(end, interval, snapshot_times):
         if near.size:
             hist[near[0]] = t
     times = np.unique(np.concatenate([hist, snaps]))
-    stops = [(float(t), bool(np.any(hist == t)), bool(np.any(snaps == t))) for t in times]
+    stops = list(zip(times.tolist(), np.isin(times, hist).tolist(), np.isin(times, snaps).tolist()))
     return hist, snaps, stops
 
 
@@ -270,7 +262,9 @@ def simulate(scene, progress=None, check_memory=True):
     _, snap_t, stops = output_schedule(end, scene.history_interval_s,
                                        [t * 1e-9 for t in scene.get("output.snapshot_times_ns")])
     exact = [t for t, is_history, is_snapshot in stops if is_snapshot or t == end]
-    history = {name: [] for name in ("time", "depth", "surface_temperature", "reflectivity", "intensity", "probe")}
+    names = ("time", "depth", "surface_temperature", "reflectivity", "intensity", "probe")
+    history = {name: [] for name in names}
+    probe_layers = run.probe_layers(probes)
     snapshots = []
     for t_stop, is_history, is_snapshot in stops:
         # a history alone does not shorten a step: it is recorded at the end of the first step at or
@@ -278,13 +272,8 @@ def simulate(scene, progress=None, check_memory=True):
         hard = is_snapshot or t_stop == end
         run.advance_to(t_stop, progress, end, t_cap=t_stop if hard else next(t for t in exact if t >= t_stop))
         if is_history and (not history["time"] or run.time > history["time"][-1]):
-            Ts, R = run.axis_surface()
-            history["time"].append(run.time)
-            history["depth"].append(float(run.column_depths()[0].mean()))
-            history["surface_temperature"].append(Ts)
-            history["reflectivity"].append(R)
-            history["intensity"].append(intensity(run.time, run.cfg.fluence, run.cfg.duration))
-            history["probe"].append(run.probe_temperatures(probes))
+            for name, value in zip(names, run.record(probe_layers)):
+                history[name].append(value)
         if is_snapshot:
             snapshots.append(run.snapshot())
     wall = time.perf_counter() - start - run.compile_time_s
