@@ -162,3 +162,12 @@ uncertainty:
     lutey2013_515nm_10ns_single: [7.5]
   fluence_bands: 2
   runs_per_job: 100
+
+# Craters of a round spot (snakemake crater; docs/solver.md) at the quick resolution (CI): an assumed
+# Gaussian spot of w = 40 um on the two lasers whose craters are independent 1D columns there.
+crater:
+  spot_radius_um: 40
+  fluence_convention: peak
+  fluences_per_dataset: 2
+  datasets: [lutey2013_1064nm_0p5ns, lutey2013_515nm_10ns_single]
+  radii: 21

@@ -18,6 +18,8 @@ A dataset is two files in one directory (``data/experimental/`` by default):
     surface: ...
     depth_measurement: ...
     solid_reflectivity: null                 # optional override of the material's R
+    beam: {spatial_profile: gaussian, spot_radius_um: 15, fluence_convention: peak,   # optional: the
+           pulses: 1, repetition_rate_kHz: null}                                      # experiment's spot/train
     figure_units: {fluence: J/cm2, depth: um}   # axis units of the source figure
     accept_depth_um: [0, 10]                 # sanity bounds for imported points
     points_file: lutey2013_515nm_10ns_single.csv
@@ -81,8 +83,10 @@ _OPTIONAL = {
     "doi": (str, type(None)), "doi_note": (str, type(None)), "laser": (str, type(None)),
     "pulse_duration_note": (str, type(None)), "notes": (str, type(None)),
     "solid_reflectivity": (int, float, type(None)), "figure_units": dict,
-    "accept_depth_um": list, "synthetic": bool,
+    "accept_depth_um": list, "synthetic": bool, "beam": (dict, type(None)), "beam_note": (str, type(None)),
 }
+#: the laser keys of the scene a card's ``beam`` may set (what the experiment's spot and pulse train were)
+BEAM_KEYS = ("spatial_profile", "spot_radius_um", "fluence_convention", "pulses", "repetition_rate_kHz")
 
 
 class DatasetError(ValueError):
@@ -134,6 +138,11 @@ class Card:
         return None if value is None else float(value)
 
     @property
+    def beam(self) -> dict:
+        """The experiment's spot and pulse train as scene ``laser`` keys (:data:`BEAM_KEYS`); {} if not stated."""
+        return {k: v for k, v in (self.data.get("beam") or {}).items() if v is not None}
+
+    @property
     def points_path(self) -> Path:
         """The points CSV (relative paths are relative to the card's directory)."""
         return self.path.parent / self.data["points_file"]
@@ -182,6 +191,20 @@ def _number(value) -> bool:
     return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
 
 
+def _beam_errors(beam: dict, path: Path) -> list[str]:
+    """Problems of a card's ``beam``: keys outside :data:`BEAM_KEYS`, or values the scene refuses."""
+    from sphablate.scene import Scene, SceneError
+
+    unknown = sorted(set(beam) - set(BEAM_KEYS))
+    if unknown:
+        return [f"{path}: beam: unknown keys {', '.join(unknown)} (allowed: {', '.join(BEAM_KEYS)})"]
+    try:
+        Scene.from_dict({"laser": {k: v for k, v in beam.items() if v is not None}})
+    except SceneError as exc:
+        return [f"{path}: beam: {line}" for line in exc.errors]
+    return []
+
+
 def _card_errors(doc: Any, path: Path) -> list[str]:
     """Every problem of a parsed card (empty when valid)."""
     if not isinstance(doc, dict):
@@ -228,6 +251,7 @@ def _card_errors(doc: Any, path: Path) -> list[str]:
     R = doc.get("solid_reflectivity")
     if R is not None and not 0 <= R < 1:
         errors.append(f"{path}: solid_reflectivity = {R} must be in [0, 1)")
+    errors += _beam_errors(doc.get("beam") or {}, path)
     units = doc.get("figure_units") or {}
     if set(units) - {"fluence", "depth"}:
         errors.append(f"{path}: figure_units takes the keys fluence and depth")

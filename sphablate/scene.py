@@ -235,7 +235,22 @@ SPEC: dict[str, Any] = {
         "temporal_profile": Param(
             "zhong2024", "Eq. 12 of Zhong et al. 2024 on 0 <= t <= tau, peak at tau/2, "
             "normalised to the fluence", _Choice("zhong2024")),
-        "spatial_profile": Param("flat", "flat top over the irradiated area", _Choice("flat")),
+        "spatial_profile": Param(
+            "flat", "fluence over the surface: flat (the whole irradiated area: the paper), gaussian "
+            "(F0 exp(-2 r^2 / w^2), w = spot_radius_um) or top_hat (F0 within r <= spot_radius_um), centred "
+            "on the box", _Choice("flat", "gaussian", "top_hat")),
+        "spot_radius_um": Param(None, "the 1/e^2 radius w (gaussian) or the radius (top_hat); null for flat",
+                                _Number(0, low_open=True, unit="um", nullable=True)),
+        "fluence_convention": Param(
+            "peak", "what fluence_J_cm2 is: peak (F0 on the axis) or average (E / (pi w^2) = F0 / 2 for "
+            "gaussian; the same as peak for flat and top_hat)", _Choice("peak", "average")),
+        "pulse_energy_uJ": Param(
+            None, "pulse energy E instead of fluence_J_cm2: F0 = 2 E / (pi w^2) (gaussian), E / (pi R^2) "
+            "(top_hat); null: fluence_J_cm2 holds", _Number(0, low_open=True, unit="uJ", nullable=True)),
+        "pulses": Param(1, "number of pulses N of a pulse train", _Number(1, integer=True)),
+        "repetition_rate_kHz": Param(
+            None, "pulse repetition rate f of a train (pulse k starts at k / f); null for one pulse",
+            _Number(0, low_open=True, unit="kHz", nullable=True)),
         "solid_reflectivity": Param(
             None, "solid reflectivity R; null: the material's value for this wavelength",
             _Number(0, 1, high_open=True, nullable=True)),
@@ -277,6 +292,10 @@ SPEC: dict[str, Any] = {
     "numerics": {
         "max_time_step_s": Param(5.0e-12, "upper bound of the time step",
                                  _Number(0, low_open=True, unit="s")),
+        "max_time_step_between_pulses_s": Param(
+            None, "upper bound of the time step while no pulse is on (between the pulses of a train, after the "
+            "last); null: max_time_step_s. The other step limits (temperature change, mass loss, diffusion) "
+            "still hold", _Number(0, low_open=True, unit="s", nullable=True)),
         "max_temperature_change_K": Param(30, "largest temperature change per step",
                                           _Number(0, low_open=True, unit="K")),
         "max_mass_loss_fraction": Param(1.0e-3, "largest mass fraction a particle loses per step",
@@ -301,7 +320,14 @@ SPEC: dict[str, Any] = {
             "neighbour above the surface is the mirror image of a particle below, as an extra pair that "
             "conserves energy)", _Choice("open", "mirror")),
         "reduce": Param(True, "simulate the smallest equivalent model (mirror symmetry, untouched depth, "
-                              "1D for dimension auto); false: the box as given", _Bool()),
+                              "1D for dimension auto, a gaussian or top_hat crater as 1D columns where "
+                              "lateral heat flow cannot matter); false: the box as given", _Bool()),
+        "crater_model": Param(
+            "auto", "how a gaussian or top_hat crater is simulated (dimension 3 or auto): auto (independent 1D "
+            "columns where the lateral diffusion length is short against the beam's gradient length, else 3D; "
+            "with reduce: true), columns, or 3d", _Choice("auto", "columns", "3d")),
+        "crater_columns": Param(16, "1D columns (radii from the axis to 1.5 w) of a gaussian crater simulated as "
+                                    "independent columns", _Number(2, integer=True)),
     },
     "output": {
         "probe_depths_um": Param([0.0, 0.2, 0.4, 0.6, 0.8],
@@ -311,6 +337,8 @@ SPEC: dict[str, Any] = {
                                    _NumberList(_Number(0, unit="ns"))),
         "history_interval_ns": Param(None, "interval of recorded histories; null: end time / 500",
                                      _Number(0, low_open=True, unit="ns", nullable=True)),
+        "crater_depth_threshold_um": Param(0.01, "depth that defines the crater diameter (gaussian, top_hat)",
+                                           _Number(0, low_open=True, unit="um")),
     },
 }
 
@@ -520,8 +548,37 @@ def _check_material(data: dict) -> list[str]:
 
 
 def _end_time_ns(data: dict) -> float:
-    end = data["numerics"]["end_time_ns"]
-    return data["laser"]["pulse_duration_ns"] if end is None else end
+    """``numerics.end_time_ns``, else the end of the last pulse, (N - 1) / f + tau."""
+    end, laser = data["numerics"]["end_time_ns"], data["laser"]
+    if end is not None:
+        return end
+    if laser.get("pulses", 1) > 1 and laser.get("repetition_rate_kHz"):
+        return (laser["pulses"] - 1) * 1e6 / laser["repetition_rate_kHz"] + laser["pulse_duration_ns"]
+    return laser["pulse_duration_ns"]
+
+
+def _check_beam(data: dict) -> list[str]:
+    laser, dimension = data["laser"], data["domain"]["dimension"]
+    profile, radius = laser["spatial_profile"], laser["spot_radius_um"]
+    if profile == "flat":
+        for key in ("spot_radius_um", "pulse_energy_uJ"):
+            if laser[key] is not None:
+                return [_error(f"laser.{key}", laser[key], "needs laser.spatial_profile gaussian or top_hat "
+                               "(flat covers the whole irradiated area); or null")]
+    elif radius is None:
+        return [_error("laser.spot_radius_um", radius, f"laser.spatial_profile {profile} needs a radius > 0 (um)")]
+    elif dimension == 2:
+        return [_error("laser.spatial_profile", profile, "a 2D slab has no round spot: use dimension 1 (the "
+                       "axis column), 3 or auto, or the flat profile")]
+    if laser["pulses"] > 1:
+        rate = laser["repetition_rate_kHz"]
+        if rate is None:
+            return [_error("laser.repetition_rate_kHz", rate, f"a train of {laser['pulses']} pulses needs a "
+                           "repetition rate > 0 (kHz)")]
+        if 1e6 / rate <= laser["pulse_duration_ns"]:
+            return [_error("laser.repetition_rate_kHz", rate, f"the interval 1/f = {1e6 / rate:g} ns must be "
+                           f"longer than the pulse ({laser['pulse_duration_ns']:g} ns)")]
+    return []
 
 
 # Checks across keys, each run only when the keys it reads are individually valid.
@@ -530,9 +587,11 @@ _CROSS_CHECKS = (
       "material_parameters", "laser.pulse_duration_ns", "numerics.depth_tolerance"),
      _check_domain),
     (("domain.size_um", "output.probe_depths_um"), _check_probes),
-    (("laser.pulse_duration_ns", "numerics.end_time_ns", "output.snapshot_times_ns"),
-     _check_snapshots),
+    (("laser.pulse_duration_ns", "laser.pulses", "laser.repetition_rate_kHz", "numerics.end_time_ns",
+      "output.snapshot_times_ns"), _check_snapshots),
     (("material", "material_parameters"), _check_material),
+    (("laser.spatial_profile", "laser.spot_radius_um", "laser.pulse_energy_uJ", "laser.pulses",
+      "laser.repetition_rate_kHz", "laser.pulse_duration_ns", "domain.dimension"), _check_beam),
 )
 
 
@@ -708,6 +767,23 @@ class Scene:
         """Interval of recorded histories (s): ``output.history_interval_ns``, else end time / 500."""
         interval_ns = self._data["output"]["history_interval_ns"]
         return self.end_time_s / 500 if interval_ns is None else interval_ns * 1e-9
+
+    @property
+    def peak_fluence_J_m2(self) -> float:
+        """F0 [J/m2], the fluence on the beam axis: ``laser.fluence_J_cm2`` read by its convention, or from
+        ``laser.pulse_energy_uJ`` (:func:`sphablate.physics.beam.peak_fluence`)."""
+        from sphablate.physics.beam import peak_fluence
+
+        laser = self._data["laser"]
+        radius, energy = laser["spot_radius_um"], laser["pulse_energy_uJ"]
+        return peak_fluence(laser["spatial_profile"], laser["fluence_J_cm2"] * 1e4, laser["fluence_convention"],
+                            None if radius is None else radius * 1e-6, None if energy is None else energy * 1e-6)
+
+    @property
+    def pulse_period_s(self) -> float:
+        """Interval between the pulses of a train, 1 / f [s] (inf for one pulse)."""
+        laser = self._data["laser"]
+        return 1e-3 / laser["repetition_rate_kHz"] if laser["pulses"] > 1 else math.inf
 
     def resolved(self) -> tuple[Scene, str]:
         """(this scene with ``domain.spacing_um: auto`` replaced by the spacing it stands for, the reason);

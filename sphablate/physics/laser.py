@@ -12,6 +12,10 @@ order 8 is 1 - e^{-y} sum_{k=0}^{7} y^k / k!. G(2) = 0.92842, so
 I_max = F / (0.92842 t_max) = 2.154 F / tau. The solver deposits the exact
 energy of each step, F_step = I_max t_max (G(x_1) - G(x_0)), so the fluence
 delivered equals F whatever the time steps.
+
+Pulse trains (``laser.pulses`` N, ``laser.repetition_rate_kHz`` f): pulse k (k = 0 ... N - 1) is
+the single pulse shifted by k / f; the windows do not overlap (the scene requires 1 / f > tau), and
+each step receives the exact sum of the pulses' integrals over it.
 """
 
 import math
@@ -58,3 +62,38 @@ def fluence_between(t0, t1, fluence, duration):
     x0 = min(max(t0, 0.0), duration) / t_max
     x1 = min(max(t1, 0.0), duration) / t_max
     return peak_intensity(fluence, duration) * t_max * (_profile_integral(x1) - _profile_integral(x0))
+
+
+@njit(cache=True)
+def train_intensity(t, fluence, duration, pulses, period):
+    """Incident intensity [W/m2] of a train of ``pulses`` pulses every ``period`` [s] at time t [s]."""
+    if pulses == 1:
+        return intensity(t, fluence, duration)
+    k = min(max(int(math.floor(t / period)), 0), pulses - 1)
+    return intensity(t - k * period, fluence, duration)
+
+
+@njit(cache=True)
+def train_fluence_between(t0, t1, fluence, duration, pulses, period):
+    """Incident energy per area [J/m2] of the train between t0 and t1 [s] (exact: the sum of the pulses' integrals)."""
+    if pulses == 1:
+        return fluence_between(t0, t1, fluence, duration)
+    first = min(max(int(math.floor(t0 / period)), 0), pulses - 1)
+    last = min(max(int(math.floor(t1 / period)), 0), pulses - 1)
+    total = 0.0
+    for k in range(first, last + 1):
+        total += fluence_between(t0 - k * period, t1 - k * period, fluence, duration)
+    return total
+
+
+@njit(cache=True)
+def time_to_next_pulse(t, duration, pulses, period):
+    """0 while a pulse of the train is on at t [s]; else the time [s] until the next pulse starts (inf after
+    the last)."""
+    if t < 0.0:
+        return -t
+    k = min(int(math.floor(t / period)), pulses - 1) if pulses > 1 else 0
+    start = k * period if k > 0 else 0.0
+    if t - start < duration:
+        return 0.0
+    return (k + 1) * period - t if k + 1 < pulses else math.inf

@@ -8,11 +8,13 @@ call one of these and save the PNG.
 - :mod:`.ablation` -- the ablation-study report;
 - :mod:`.speed_accuracy`, :mod:`.stability` -- the speed/accuracy and stability reports;
 - :mod:`.uncertainty` -- the uncertainty report;
+- :mod:`.crater` -- the crater report (round spots);
 - :mod:`.common` -- style, saving, locating a notebook's inputs.
 """
 
 from .ablation import ablation_change_figure, ablation_depth_figure, sensitivity_figure
 from .common import locate, save
+from .crater import crater_profile_figure, crater_volume_figure
 from .paper import (
            NO_POINTS_NOTE,
            depth_figure,
@@ -26,6 +28,7 @@ from .stability import stability_checks_figure, stability_cost_figure
 from .uncertainty import band_figure, input_sample_figure, sobol_figure
 
 __all__ = ["NO_POINTS_NOTE", "ablation_change_figure", "ablation_depth_figure", "band_figure", "convergence_figure",
+           "crater_profile_figure", "crater_volume_figure",
            "depth_figure", "input_sample_figure", "load_spacing", "locate", "optics_figure", "pareto_figure", "save",
            "sensitivity_figure", "snapshot_figure", "sobol_figure", "stability_checks_figure", "stability_cost_figure",
            "temperature_history_figure"]

@@ -51,7 +51,7 @@ class Lattice:
         """(nx, ny, nz) of the simulated particles."""
         return tuple(n - o for n, o in zip(self.full_shape, self.origin))
 
-    @property
+    @cached_property
     def n_particles(self):
         return int(np.prod(self.shape))
 

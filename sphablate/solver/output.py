@@ -130,3 +130,28 @@ def build_dataset(run, hist_t, history, probes, snap_t, snapshots, provenance):
         **provenance,
     }
     return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+def train_variables(ds, scene):
+    """The pulse-train variables on ``pulse``: the axis depth after each pulse (at its end), the depth each
+    pulse removed, the axis surface temperature when each pulse starts (the residual heat of the ones
+    before; the first starts at 300 K), and the mean depth per pulse. Pulses that end after the run are left out."""
+    t = ds["time"].values
+    period, duration = scene.pulse_period_s, scene.get("laser.pulse_duration_ns") * 1e-9
+    ends = [k * period + duration for k in range(scene.get("laser.pulses")) if k * period + duration <= t[-1]]
+
+    def at(values, time):  # the history holds each pulse's start and end exactly
+        return float(values[np.argmin(np.abs(t - time))])
+
+    after = np.array([at(ds["depth"].values, end) for end in ends])
+    before = np.array([at(ds["surface_temperature"].values, end - duration) for end in ends])
+    return {
+        "pulse": _var(("pulse",), np.arange(1, len(ends) + 1, dtype=np.int32), "1", "pulse number"),
+        "depth_after_pulse": _var(("pulse",), after, "m", "ablation depth on the beam axis at the end of the pulse"),
+        "depth_per_pulse": _var(("pulse",), np.diff(after, prepend=0.0), "m",
+                                "depth removed on the beam axis by the pulse"),
+        "surface_temperature_before_pulse": _var(("pulse",), before, "K",
+                                                 "temperature of the axis surface when the pulse starts"),
+        "mean_depth_per_pulse": _var((), after[-1] / len(after), "m",
+                                     "axis depth after the last pulse over the number of pulses"),
+    }

@@ -2,17 +2,21 @@
 
 Three reductions, each recorded with its reason in the output attributes:
 
-- **symmetry** (exact): the flat-top beam on a box centred on the axis is symmetric
+- **symmetry** (exact): the beam (flat, or round and centred) on a box centred on the axis is symmetric
   in x and y, so only x >= 0 (and y >= 0) is simulated, neighbours across a plane
   being mirror images (:meth:`Lattice.neighbour_map`);
 - **depth**: layers deeper than the surface can recede plus DEPTH_REACH thermal
   diffusion lengths L = sqrt(a_max t_end) are replaced by the same 300 K sink. The
-  recession is bounded by energy: at most (1 - R_min) F / (rho_0 e_min), with e_min
+  recession is bounded by energy: at most (1 - R_min) N F0 / (rho_0 e_min) (N pulses of peak fluence F0), with e_min
   the least specific energy that removes material (h(0.91 T_c) by phase explosion,
   h(T_m) + L_v by evaporation);
 - **dimension** (``dimension: auto`` only): when LATERAL_REACH diffusion lengths are
   shorter than the distance from the axis to the cold side layers, the sides cannot
   influence the axis and a 1D column gives the axis depth; otherwise 3D is kept.
+
+- **crater columns** (a gaussian or top_hat spot, dimension 3 or auto): when the lateral diffusion
+  length is short against the length over which the fluence changes (:func:`crater_columns`),
+  each radius is an independent 1D column at its local fluence F(r) (:mod:`.crater`).
 
 a_max is the largest k / (rho c_p) of the material between 300 K and 0.8 T_c (the
 paper's 2000 W/(m K) above 0.8 T_c acts only in the thin layer about to be ejected).
@@ -51,13 +55,14 @@ def max_diffusivity(material):
 
 
 def max_recession(scene, material, solid_reflectivity):
-    """Upper bound [m] of the surface recession: all absorbed energy spent removing material."""
+    """Upper bound [m] of the surface recession: all absorbed energy (peak fluence, every pulse) spent removing
+    material."""
     d = scene.data
     wavelength = d["laser"]["wavelength_nm"] * 1e-9
     T = np.linspace(300.0, material.critical_temperature, 2000)
     fresnel = d["physics"]["fresnel_reflectivity"]
     R_min = lowest_reflectivity(T, wavelength, solid_reflectivity, fresnel, material.params)
-    absorbed = (1.0 - R_min) * d["laser"]["fluence_J_cm2"] * 1e4
+    absorbed = (1.0 - R_min) * scene.peak_fluence_J_m2 * d["laser"]["pulses"]
     costs = []
     if d["physics"]["phase_explosion"]:
         costs.append(float(material.enthalpy(material.phase_explosion_temperature)))
@@ -79,7 +84,9 @@ def plan(scene, material, solid_reflectivity):
     dx, layers = dom["spacing_um"], dom["boundary_layers"]
     reasons = []
     L = math.sqrt(max_diffusivity(material) * scene.end_time_s) * 1e6  # um
-    if dom["dimension"] == "auto":
+    if dom["dimension"] == "auto" and d["laser"]["spatial_profile"] != "flat":
+        reasons.append(f"3D kept: a {d['laser']['spatial_profile']} spot varies across the box")
+    elif dom["dimension"] == "auto":
         to_sides = (round(size[0] / dx) - 2 * layers) / 2 * dx  # axis to the cold side layers, um
         if LATERAL_REACH * L < to_sides:
             dimension, size = 1, [size[-1]]
@@ -103,5 +110,31 @@ def plan(scene, material, solid_reflectivity):
     mirror = (dimension >= 2, dimension == 3)
     if any(mirror):
         reasons.append({2: "half box, mirror plane x = 0", 3: "quarter box, mirror planes x = 0 and y = 0"}[dimension]
-                       + " (flat beam on a centred box: exact)")
+                       + f" ({d['laser']['spatial_profile']} beam on a centred box: exact)")
     return Reduction(dimension, tuple(size), mirror, tuple(reasons))
+
+
+#: largest L / l_F (diffusion length over the fluence's gradient length) for which a round spot's crater is
+#: simulated as independent 1D columns; a choice, its error against 3D measured in docs/solver.md
+CRATER_COLUMN_RATIO = 0.25
+
+
+def crater_columns(scene, material):
+    """(True, reason) when a gaussian or top_hat crater may be simulated as independent 1D columns, else
+    (False, reason).
+
+    The columns model neglects lateral heat flow, which over the run carries heat L = sqrt(a_max t_end)
+    sideways. It holds when L is short against the length over which the fluence changes:
+    l_F = F / |dF/dr| = w^2 / (4 r), taken at r = w (w / 4, the crater's flank) for a gaussian; the
+    radius R for a top_hat (the ring within L of the rim is the part in error). Columns when
+    L <= CRATER_COLUMN_RATIO l_F.
+    """
+    laser = scene.data["laser"]
+    radius = laser["spot_radius_um"]
+    L = math.sqrt(max_diffusivity(material) * scene.end_time_s) * 1e6
+    length = radius / 4 if laser["spatial_profile"] == "gaussian" else radius
+    what = "w / 4 (the gaussian's flank)" if laser["spatial_profile"] == "gaussian" else "the top_hat radius"
+    ok = L <= CRATER_COLUMN_RATIO * length
+    verdict = "independent 1D columns" if ok else "3D kept"
+    return ok, (f"crater: {verdict}: the diffusion length {L:.2f} um is {L / length:.2f} x {what} = {length:.2f} "
+                f"um ({'<=' if ok else '>'} {CRATER_COLUMN_RATIO:g})")

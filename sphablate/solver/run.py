@@ -1,5 +1,6 @@
 """Drive one scene: build the lattice and material, step through the output times, collect results."""
 
+import math
 import subprocess
 import time
 import warnings
@@ -10,8 +11,9 @@ import numpy as np
 
 from .. import __version__, materials
 from ..errors import SimulationError, SphablateWarning
-from ..physics.laser import intensity
-from . import diagnostics, output, reduction, resources, state, sweep
+from ..physics import beam
+from ..physics.laser import train_intensity
+from . import crater, diagnostics, output, reduction, resources, state, sweep
 from .lattice import ACTIVE, EJECTED, Lattice
 from .step import OK, StepConfig, advance, update_properties
 
@@ -33,6 +35,15 @@ def _git_commit():
         return "unknown"
 
 
+def scene_material(scene):
+    """The scene's material with its parameter overrides and the physics options that change its properties."""
+    d = scene.data
+    return materials.load(d["material"], d.get("material_parameters") or {}).with_options(
+        dielectric_transition=d["physics"]["dielectric_transition"],
+        constant_properties=not d["physics"]["temperature_dependent_properties"],
+    )
+
+
 class Run:
     """The mutable state of one simulation of a :class:`sphablate.scene.Scene`.
 
@@ -49,10 +60,7 @@ class Run:
         self.scene = scene
         d = scene.data
         dom, las, phy, num = d["domain"], d["laser"], d["physics"], d["numerics"]
-        self.material = materials.load(d["material"], d.get("material_parameters") or {}).with_options(
-            dielectric_transition=phy["dielectric_transition"],
-            constant_properties=not phy["temperature_dependent_properties"],
-        )
+        self.material = scene_material(scene)
         mat = self.material
         self.wavelength = las["wavelength_nm"] * 1e-9
         solid_R = las["solid_reflectivity"]
@@ -72,7 +80,7 @@ class Run:
         self.cfg = StepConfig(
             nx=nx, ny=ny, nz=nz, dimension=lat.dimension, boundary_layers=lat.boundary_layers,
             wavelength=self.wavelength, solid_reflectivity=self.solid_reflectivity,
-            fluence=las["fluence_J_cm2"] * 1e4, duration=las["pulse_duration_ns"] * 1e-9,
+            fluence=scene.peak_fluence_J_m2, duration=las["pulse_duration_ns"] * 1e-9,
             fresnel=phy["fresnel_reflectivity"], evaporation=phy["evaporation"],
             phase_explosion=phy["phase_explosion"], heat_loss=phy["heat_loss"],
             lattice_density=phy["density_in_conduction"] == "lattice",
@@ -83,6 +91,8 @@ class Run:
             interval_pairs=phy["dielectric_transition"] and phy["dielectric_transition_pairs"] == "interval",
             beer_lambert=num["laser_absorption"] == "beer_lambert", mirror_surface=num["free_surface"] == "mirror",
             spacing=lat.spacing, extrapolated_surface=num["surface_temperature"] == "extrapolated",
+            pulses=las["pulses"], period=scene.pulse_period_s,
+            max_dt_dark=num["max_time_step_between_pulses_s"] or num["max_time_step_s"],
         )
         # with a d-dimensional measure the particle mass is per unit of the missing lateral extent
         self.cfg = self.cfg._replace(m0=rho0 * lat.particle_measure)
@@ -93,8 +103,11 @@ class Run:
                                      ymap=lat.neighbour_map(1))
         # Beer-Lambert shares the energy down the column until the light left is < 1e-12 (BEER_LAMBERT_SHARES at most)
         shares = min(nz, BEER_LAMBERT_SHARES) if self.cfg.beer_lambert else 3
+        self.column_radius = np.hypot(*lat.positions[lat.irradiated_columns * nz, :2].T)  # [m] from the beam axis
+        radius = None if las["spot_radius_um"] is None else las["spot_radius_um"] * 1e-6
         self.columns = state.new_columns(lat.irradiated_columns, nx * ny, mat.parameters["ambient_temperature_K"],
-                                         shares)
+                                         shares, beam.relative_fluence(self.column_radius, las["spatial_profile"],
+                                                                       radius))
         self.padded = sweep.padded_arrays(self.sweep)
         self.partials = state.new_partials(nx * ny)
         self.clock = state.new_clock()
@@ -107,7 +120,6 @@ class Run:
                 self.padded, self.partials, self.clock, self.audit)
         self.axis_surface()
         self.record(self.probe_layers([0.0]))
-        intensity(0.0, self.cfg.fluence, self.cfg.duration)
         #: [s] building the run: compiling or loading the kernels, the material, the reductions (not part of
         #: the run's wall time)
         self.compile_time_s = time.perf_counter() - start
@@ -129,6 +141,9 @@ class Run:
         """
         threads = numba.get_num_threads()
         self.threads = max(1, min(threads, self.lattice.n_particles // MIN_PARTICLES_PER_THREAD))
+        if self.threads == threads:
+            self._advance_to(t_stop, t_stop if t_cap is None else t_cap, progress, end_time)
+            return
         numba.set_num_threads(self.threads)
         try:
             self._advance_to(t_stop, t_stop if t_cap is None else t_cap, progress, end_time)
@@ -196,7 +211,9 @@ class Run:
         depth = diagnostics.column_depths(cols, self.lattice.spacing, nz, self.particles.state, self.particles.mfrac,
                                           self.columns.top)[0].mean()
         Ts, R = self.axis_surface()
-        return (self.time, float(depth), Ts, R, intensity(self.time, self.cfg.fluence, self.cfg.duration),
+        cfg = self.cfg
+        return (self.time, float(depth), Ts, R, train_intensity(self.time, cfg.fluence, cfg.duration, cfg.pulses,
+                                                                cfg.period),
                 diagnostics.probe_temperatures(cols, probe_layers, nz, self.fields.T))
 
     def enthalpy_inventory(self):
@@ -215,13 +232,14 @@ class Run:
                 "state": ps.state.copy(), "mass_fraction": ps.mfrac.copy()}
 
 
-def output_schedule(end, interval, snapshot_times):
+def output_schedule(end, interval, snapshot_times, marks=()):
     """The times the run stops at to record output, and what each stop records.
 
-    Histories are recorded every ``interval`` [s] from 0 and at ``end``; snapshots at each
-    distinct time of ``snapshot_times`` [s] (repeats give one snapshot). A snapshot within
+    Histories are recorded every ``interval`` [s] from 0 and at ``end``, and at each of ``marks``
+    [s] (times a history must hold exactly, such as the ends of a train's pulses); snapshots at each
+    distinct time of ``snapshot_times`` [s] (repeats give one snapshot). A snapshot or mark within
     1e-9 ``end`` of a history time replaces that history time, so both are recorded at the
-    snapshot's exact time and no two stops are closer than that.
+    exact time and no two stops are closer than that.
 
     Returns
     -------
@@ -234,13 +252,50 @@ def output_schedule(end, interval, snapshot_times):
     hist = np.arange(0.0, end, interval)
     hist = np.append(hist[hist < end - tol], end)
     snaps = np.unique(np.asarray(snapshot_times, dtype=float))
-    for t in snaps:
+    for t in np.unique(np.concatenate([np.asarray(marks, dtype=float), snaps])):
         near = np.flatnonzero(np.abs(hist - t) <= tol)
         if near.size:
             hist[near[0]] = t
+        elif t in marks:
+            hist = np.sort(np.append(hist, t))
     times = np.unique(np.concatenate([hist, snaps]))
     stops = list(zip(times.tolist(), np.isin(times, hist).tolist(), np.isin(times, snaps).tolist()))
     return hist, snaps, stops
+
+
+def pulse_marks(scene):
+    """The times [s] a train's history holds exactly: the start k / f of each pulse after the first and the
+    end k / f + tau of each pulse, within the run (one pulse: ())."""
+    laser = scene.data["laser"]
+    if laser["pulses"] == 1:
+        return ()
+    starts = [k * scene.pulse_period_s for k in range(1, laser["pulses"])]
+    ends = [k * scene.pulse_period_s + laser["pulse_duration_ns"] * 1e-9 for k in range(laser["pulses"])]
+    return tuple(sorted(t for t in starts + ends if t <= scene.end_time_s))
+
+
+#: a train's pulses count as independent when the axis surface is within this of the ambient temperature [K]
+#: when each pulse starts
+INDEPENDENT_PULSES_K = 1.0
+
+
+def train_notes(ds, run):
+    """What a train's result says about itself: independent pulses, or a box too shallow for its interval."""
+    notes = []
+    ambient = run.material.parameters["ambient_temperature_K"]
+    rise = ds["surface_temperature_before_pulse"].values[1:] - ambient
+    if rise.size and rise.max() < INDEPENDENT_PULSES_K:
+        notes.append(f"the axis surface is within {INDEPENDENT_PULSES_K:g} K of {ambient:g} K when each pulse "
+                     "starts: the pulses act independently (N single-pulse runs give the same depth per pulse)")
+    depth = run.reduction.size_um[-1]
+    reach = math.sqrt(reduction.max_diffusivity(run.material) * run.scene.pulse_period_s) * 1e6
+    if reach > depth / reduction.LATERAL_REACH:
+        notes.append(f"heat diffuses {reach:.2f} um in one pulse interval, more than a third of the simulated "
+                     f"depth ({depth:g} um): the 300 K sink at the bottom cools the target between pulses faster "
+                     "than a thick target would; make domain.size_um deeper")
+    for note in notes:
+        warnings.warn(note, SphablateWarning, stacklevel=3)
+    return notes
 
 
 def simulate(scene, progress=None, check_memory=True):
@@ -252,16 +307,31 @@ def simulate(scene, progress=None, check_memory=True):
     range the model was validated over (before the run) and for a depth capped by the bottom of
     the box (after it); the output's ``warnings`` attribute lists them.
     """
+    laser, domain = scene.data["laser"], scene.data["domain"]
+    round_spot = laser["spatial_profile"] != "flat" and domain["dimension"] in (3, "auto")
+    model, crater_reason = scene.get("numerics.crater_model"), ""
+    if round_spot and model == "auto" and scene.get("numerics.reduce"):
+        resolved = scene.resolved()[0]
+        columns_hold, crater_reason = reduction.crater_columns(resolved, scene_material(resolved))
+        if columns_hold:
+            return crater.simulate_columns(scene, crater_reason, progress, check_memory)
+    elif round_spot and model == "columns":
+        return crater.simulate_columns(scene, "crater: independent 1D columns (numerics.crater_model)", progress,
+                                       check_memory)
+    elif round_spot:
+        crater_reason = f"crater: 3D ({'numerics.crater_model' if model == '3d' else 'numerics.reduce: false'})"
     start = time.perf_counter()
-    notes = scene.scope_warnings()
+    notes = scene.scope_warnings() + ([crater.in_box_note(scene.resolved()[0])] if round_spot else [])
+    notes = [note for note in notes if note]
     for note in notes:
         warnings.warn(note, SphablateWarning, stacklevel=2)
     run = Run(scene, check_memory)
     end = scene.end_time_s
     probes = np.asarray(scene.get("output.probe_depths_um"), dtype=float) * 1e-6
+    marks = pulse_marks(scene)
     _, snap_t, stops = output_schedule(end, scene.history_interval_s,
-                                       [t * 1e-9 for t in scene.get("output.snapshot_times_ns")])
-    exact = [t for t, is_history, is_snapshot in stops if is_snapshot or t == end]
+                                       [t * 1e-9 for t in scene.get("output.snapshot_times_ns")], marks)
+    exact = [t for t, is_history, is_snapshot in stops if is_snapshot or t == end or t in marks]
     names = ("time", "depth", "surface_temperature", "reflectivity", "intensity", "probe")
     history = {name: [] for name in names}
     probe_layers = run.probe_layers(probes)
@@ -269,7 +339,7 @@ def simulate(scene, progress=None, check_memory=True):
     for t_stop, is_history, is_snapshot in stops:
         # a history alone does not shorten a step: it is recorded at the end of the first step at or
         # after its time; snapshots and the end are reached exactly
-        hard = is_snapshot or t_stop == end
+        hard = is_snapshot or t_stop == end or t_stop in marks
         run.advance_to(t_stop, progress, end, t_cap=t_stop if hard else next(t for t in exact if t >= t_stop))
         if is_history and (not history["time"] or run.time > history["time"][-1]):
             for name, value in zip(names, run.record(probe_layers)):
@@ -286,4 +356,12 @@ def simulate(scene, progress=None, check_memory=True):
         notes.append(note)
     provenance = {"sphablate_version": __version__, "git_commit": _git_commit(), "wall_time_s": wall,
                   "compile_time_s": run.compile_time_s, "threads": run.threads, "warnings": "\n".join(notes)}
-    return output.build_dataset(run, np.asarray(history.pop("time")), history, probes, snap_t, snapshots, provenance)
+    ds = output.build_dataset(run, np.asarray(history.pop("time")), history, probes, snap_t, snapshots, provenance)
+    if marks:
+        ds = ds.assign(output.train_variables(ds, scene))
+        ds.attrs["warnings"] = "\n".join(filter(None, [ds.attrs["warnings"], *train_notes(ds, run)]))
+    if round_spot:
+        ds = ds.assign(crater.box_crater_variables(run))
+        ds.attrs["crater_model"] = "3D"
+        ds.attrs["reduction"] = "; ".join(filter(None, [ds.attrs["reduction"], crater_reason]))
+    return ds

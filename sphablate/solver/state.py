@@ -77,6 +77,8 @@ Columns = _bundle("Columns", "The surface of each irradiated column and its per-
     "share_index": "(n_cols, max shares) those particles [int64]",
     "share": "(n_cols, max shares) their shares of the surface energy, summing to 1 [1]",
     "dm": "(n_cols,) mass evaporated from the surface particle in the step [kg]",
+    "beam": "(n_cols,) the column's incident fluence over the peak fluence F(r)/F0 "
+            "(:func:`sphablate.physics.beam.relative_fluence`) [1]",
 })
 
 ColumnPartials = _bundle(
@@ -130,14 +132,14 @@ def new_fields(n):
     return Fields(T=np.zeros(n), k=np.zeros(n), V=np.zeros(n), cp=np.zeros(n), source=np.zeros(n))
 
 
-def new_columns(number, n_lattice_columns, ambient, max_shares=3):
+def new_columns(number, n_lattice_columns, ambient, max_shares=3, beam=None):
     """Columns of the irradiated lattice columns ``number``, surfaces at layer 0 and peaks at ``ambient`` [K];
-    up to ``max_shares`` particles per column share its surface energy."""
+    up to ``max_shares`` particles per column share its surface energy; ``beam`` their F(r)/F0 (default 1)."""
     n = number.size
     return Columns(number=number, top=np.zeros(n_lattice_columns, dtype=np.int64), peak=np.full(n, ambient),
                    R=np.zeros(n), mdot=np.zeros(n), loss=np.zeros(n), n_shares=np.zeros(n, dtype=np.int64),
                    share_index=np.zeros((n, max_shares), dtype=np.int64), share=np.zeros((n, max_shares)),
-                   dm=np.zeros(n))
+                   dm=np.zeros(n), beam=np.ones(n) if beam is None else np.asarray(beam, dtype=float))
 
 
 def new_partials(n_lattice_columns):

@@ -46,7 +46,7 @@ from collections import namedtuple
 
 from numba import njit, prange
 
-from ..physics.laser import fluence_between, intensity
+from ..physics.laser import time_to_next_pulse, train_fluence_between, train_intensity
 from ..physics.losses import heat_loss_flux
 from ..physics.optics import absorption_coefficient, reflectivity
 from ..physics.removal import ejection_velocity, evaporation_flux
@@ -61,7 +61,8 @@ StepConfig = namedtuple(
         "nx", "ny", "nz", "dimension", "boundary_layers", "wavelength", "solid_reflectivity", "fluence",
         "duration", "fresnel", "evaporation", "phase_explosion", "heat_loss", "lattice_density", "voxel",
         "max_dt", "max_dT", "max_mass_fraction", "rho0", "m0", "measure", "area", "divergence_threshold",
-        "interval_pairs", "beer_lambert", "mirror_surface", "spacing", "extrapolated_surface",
+        "interval_pairs", "beer_lambert", "mirror_surface", "spacing", "extrapolated_surface", "pulses", "period",
+        "max_dt_dark",
     ],
 )
 
@@ -254,6 +255,7 @@ def surface_rates(t, cfg, p, particles, fields, stencil, columns):
     number = columns.number
     top = columns.top
     col_R = columns.R
+    col_beam = columns.beam
     col_mdot = columns.mdot
     col_loss = columns.loss
     col_n = columns.n_shares
@@ -261,7 +263,7 @@ def surface_rates(t, cfg, p, particles, fields, stencil, columns):
     col_share = columns.share
     nz = cfg.nz
     last = nz - cfg.boundary_layers
-    I_t = intensity(t, cfg.fluence, cfg.duration)
+    I_t = train_intensity(t, cfg.fluence, cfg.duration, cfg.pulses, cfg.period)
     for a in prange(number.size):
         c = number[a]
         col_n[a] = 0
@@ -273,17 +275,23 @@ def surface_rates(t, cfg, p, particles, fields, stencil, columns):
         col_mdot[a] = evaporation_flux(Ts, p) if (cfg.evaporation and Ts >= p.melting_point) else 0.0
         col_loss[a] = heat_loss_flux(Ts, p) * cfg.area if cfg.heat_loss else 0.0
         col_n[a] = surface_shares(c, top[c], cfg, p, stencil, particles, fields, col_idx[a], col_share[a])
-        q = (1.0 - col_R[a]) * I_t * cfg.area - p.latent_heat_vaporisation * col_mdot[a] * cfg.area - col_loss[a]
+        q = ((1.0 - col_R[a]) * I_t * col_beam[a] * cfg.area - p.latent_heat_vaporisation * col_mdot[a] * cfg.area
+             - col_loss[a])
         for b in range(col_n[a]):
             source[col_idx[a, b]] += col_share[a, b] * q
 
 
 @njit(cache=True)
 def step_bound(t, t_cap, cfg, columns):
-    """The step [s] as far as known before the sweep: the maximum step, the time left to
-    t_cap (the next time the state is needed exactly) and each column's mass-loss limit
-    f_max m0 / (mdot A)."""
-    dt = min(cfg.max_dt, t_cap - t)
+    """The step [s] as far as known before the sweep: the maximum step (between the pulses of a train and after
+    the last, ``max_dt_dark``, not crossing the next pulse's start), the time left to t_cap (the next time the
+    state is needed exactly) and each column's mass-loss limit f_max m0 / (mdot A)."""
+    cap = cfg.max_dt
+    if cfg.max_dt_dark != cfg.max_dt:
+        dark = time_to_next_pulse(t, cfg.duration, cfg.pulses, cfg.period)
+        if dark > 0.0:
+            cap = min(cfg.max_dt_dark, dark)
+    dt = min(cap, t_cap - t)
     for a in range(columns.number.size):
         if columns.mdot[a] > 0.0:
             dt = min(dt, cfg.max_mass_fraction * cfg.m0 / (columns.mdot[a] * cfg.area))
@@ -460,12 +468,13 @@ def deposit(t, dt, cfg, p, particles, fields, columns, audit):
     for a in range(number.size):
         for b in range(col_n[a]):
             source[col_idx[a, b]] = 0.0
-    incident = fluence_between(t, t + dt, cfg.fluence, cfg.duration) * cfg.area
+    incident_peak = train_fluence_between(t, t + dt, cfg.fluence, cfg.duration, cfg.pulses, cfg.period) * cfg.area
     for a in range(number.size):
         if col_n[a] == 0:
             continue
         c = number[a]
         i = c * nz + top[c]
+        incident = incident_peak * columns.beam[a]
         absorbed = (1.0 - columns.R[a]) * incident
         dm = min(columns.mdot[a] * cfg.area * dt, mfrac[i] * cfg.m0)
         latent = p.latent_heat_vaporisation * dm

@@ -104,12 +104,21 @@ def _number_tag(value: float) -> str:
 def condition_id(card: Card, dataset_scene: dict | None = None) -> str:
     """Name of the simulated condition of a dataset, e.g. ``515nm_10ns`` or ``1064nm_0p5ns``.
 
-    ``_R<r>`` is appended for a solid-reflectivity override on the card and
+    ``_R<r>`` is appended for a solid-reflectivity override on the card, ``_gaussian<w>um`` (or
+    ``_top_hat<R>um``, ``_avg`` for the average-fluence convention) for its spot, ``_<N>x<f>kHz``
+    for its pulse train, and
     ``_<dataset id>`` when the study gives the dataset its own scene overrides.
     """
     name = f"{_number_tag(card.wavelength_nm)}nm_{_number_tag(card.pulse_duration_ns)}ns"
     if card.solid_reflectivity is not None:
         name += "_R" + f"{card.solid_reflectivity:.3f}".replace(".", "p")
+    beam = card.beam
+    if beam.get("spatial_profile", "flat") != "flat":
+        name += f"_{beam['spatial_profile']}{_number_tag(beam['spot_radius_um'])}um"
+        if beam.get("fluence_convention") == "average":
+            name += "_avg"
+    if beam.get("pulses", 1) > 1:
+        name += f"_{beam['pulses']}x{_number_tag(beam['repetition_rate_kHz'])}kHz"
     if dataset_scene:
         name += "_" + card.id
     return name
@@ -353,7 +362,7 @@ def validated_scene(scene: dict, what: str) -> tuple[dict, int | str]:
 def dataset_scene(config: dict, card: Card, dataset: str, *, resolution: bool = True) -> tuple[str, dict]:
     """(condition name, base scene) of a dataset: the one merge chain of every sub-study.
 
-    ``config.scene`` <- the card's laser (wavelength, pulse duration, solid reflectivity) <-
+    ``config.scene`` <- the card's laser (wavelength, pulse duration, solid reflectivity, beam) <-
     ``config.resolution`` (unless ``resolution`` is False: the speed/accuracy sweep sets the
     domain itself) <- the dataset's ``datasets.options.<id>.scene``. Variants and fluences go on top.
     """
@@ -362,6 +371,7 @@ def dataset_scene(config: dict, card: Card, dataset: str, *, resolution: bool = 
     laser = {"wavelength_nm": card.wavelength_nm, "pulse_duration_ns": card.pulse_duration_ns}
     if card.solid_reflectivity is not None:
         laser["solid_reflectivity"] = card.solid_reflectivity
+    laser.update(card.beam)
     base = _merge(_undot(config.get("scene") or {}), {"laser": laser})
     if resolution:
         base = _merge(base, _undot(config.get("resolution") or {}))

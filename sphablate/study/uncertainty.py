@@ -434,14 +434,11 @@ def job_params(plan: UncertaintyPlan, job: Job) -> str:
 # --------------------------------------------------------------------------
 
 
-def c8_observables(run) -> dict:
-    """What the C8 test needs from a run Dataset: the depth at the pulse peak and when the axis
-    surface first reaches 0.7, 0.8 and 0.91 Tc and its peak (NaN: never)."""
-    import yaml
-
+def c8_observables(run, pulse_duration_ns: float) -> dict:
+    """What the C8 test needs from a run Dataset of a pulse of ``pulse_duration_ns``: the depth at the pulse
+    peak and when the axis surface first reaches 0.7, 0.8 and 0.91 Tc and its peak (NaN: never)."""
     t = run["time"].values
-    scene = yaml.safe_load(run.attrs["scene"])
-    peak = 0.5 * scene["laser"]["pulse_duration_ns"] * 1e-9
+    peak = 0.5 * pulse_duration_ns * 1e-9
     tc = float(run.attrs["critical_temperature_K"])
     temperature = run["surface_temperature"].values
 
@@ -471,14 +468,15 @@ def run_job(params: str, progress=None):
     total = shape[0] * shape[1]
     for i, (sample, overrides) in enumerate(zip(spec["samples"], spec["overrides"])):
         for k, fluence in enumerate(spec["fluences"]):
-            run = simulate(Scene.from_dict(run_scene(spec["scene"], overrides, fluence)), check_memory=False)
+            scene = Scene.from_dict(run_scene(spec["scene"], overrides, fluence))
+            run = simulate(scene, check_memory=False)
             for name in ("ablation_depth", "depth_phase_explosion", "depth_evaporation"):
                 values[name][i, k] = float(run[name]) * 1e6
             for name in ("peak_surface_temperature", "energy_balance_error"):
                 values[name][i, k] = float(run[name])
             for name in ("depth_limited_by_box", "wall_time_s", "critical_temperature_K"):
                 values[name][i, k] = float(run.attrs[name])
-            for name, value in c8_observables(run).items():
+            for name, value in c8_observables(run, scene.get("laser.pulse_duration_ns")).items():
                 values[name][i, k] = value
             if progress:
                 progress(i * shape[1] + k + 1, total, f"sample {sample} at {fluence:g} J/cm2: "

@@ -9,6 +9,7 @@ from sphablate import _cache
 from sphablate.io import write_netcdf_atomic
 from sphablate.study import ablation as _ablation
 from sphablate.study import convergence as _convergence
+from sphablate.study import crater as _crater
 from sphablate.study import plan as _plan
 from sphablate.study import resources as _resources
 from sphablate.study import speed_accuracy as _speed_accuracy
@@ -28,11 +29,15 @@ ABLATION = _ablation.make_ablation_plan(config, PLAN)
 CONVERGENCE = _convergence.make_convergence_plan(config, PLAN)
 SPEED_ACCURACY = _speed_accuracy.make_speed_accuracy_plan(config, PLAN)
 STABILITY = _stability.make_stability_plan(config, PLAN)
+# The craters of a round spot per dataset (config: crater; rules crater_collect, crater).
+CRATER = _crater.make_crater_plan(config, PLAN)
 # The input uncertainty (config: uncertainty; rules uncertainty_*): its own jobs, not simulate batches
 # (hundreds of short runs per job, one part file each); None without the section.
 UNCERTAINTY = _uncertainty.make_uncertainty_plan(config, PLAN)
 # The simulate jobs: every run of every plan once, the main study's first (workflow/rules/simulate.smk).
-BATCHES = _plan.batches([PLAN, CONVERGENCE, ABLATION, SPEED_ACCURACY, STABILITY], int(config.get("run_batches", 2)))
+BATCHES = _plan.batches(
+    [PLAN, CONVERGENCE, ABLATION, SPEED_ACCURACY, STABILITY, CRATER], int(config.get("run_batches", 2))
+)
 STUDY = PLAN.study
 RESULTS = f"results/{STUDY}"
 REPORTS = f"reports/{STUDY}"
@@ -60,8 +65,8 @@ DEPTH_FIGURES = {f"{fig['name']}_depth_vs_fluence": fig for fig in PLAN.depth_fi
 
 
 def extra_plan(name):
-    """The speed_accuracy or stability plan (their rules need the config section)."""
-    plan = {"speed_accuracy": SPEED_ACCURACY, "stability": STABILITY}[name]
+    """The speed_accuracy, stability or crater plan (their rules need the config section)."""
+    plan = {"speed_accuracy": SPEED_ACCURACY, "stability": STABILITY, "crater": CRATER}[name]
     if plan is None:
         raise ValueError(f"config has no '{name}:' section (see config/config.yaml, docs/speed_accuracy.md)")
     return plan

@@ -260,6 +260,36 @@ properties:
     minimum: 1
     default: 2
     description: "simulate jobs per (condition, variant): its runs are spread over them by a hash of the fluence tag"
+  crater:
+    type: object
+    description: "craters of an assumed Gaussian spot per dataset (snakemake crater; docs/solver.md)"
+    additionalProperties: false
+    properties:
+      spot_radius_um:
+        type: number
+        exclusiveMinimum: 0
+        default: 15
+        description: "1/e^2 radius w of the spot (a card's own beam: is kept)"
+      fluence_convention:
+        enum: [peak, average]
+        default: peak
+        description: "what the study's fluences are: the peak F0 or the average E / (pi w^2)"
+      fluences_per_dataset:
+        type: integer
+        minimum: 1
+        default: 4
+        description: "fluences evenly over each card's range"
+      datasets:
+        description: "'all' or a list of dataset ids"
+        oneOf:
+          - const: all
+          - type: array
+            items: {type: string}
+      radii:
+        type: integer
+        minimum: 2
+        default: 31
+        description: "points of craters.nc's radius grid, 0 ... 1.5 w"
   convergence:
     type: object
     description: "the discretisation error of every depth: each run again at these spacings (sphablate.study.convergence)"

@@ -1,0 +1,176 @@
+"""Round spots and pulse trains: the fluence conventions, the crater (independent columns and 3D), the
+energy audit over the crater, and trains of pulses."""
+
+import math
+import warnings
+
+import numpy as np
+import pytest
+
+from sphablate.errors import SphablateWarning
+from sphablate.physics.beam import fraction_inside_square, peak_fluence, relative_fluence
+from sphablate.scene import Scene, SceneError
+from sphablate.solver import simulate
+
+#: a cheap scene: 0.5 ns at 1064 nm, 1D column or small box, coarse spacing
+BASE = {"laser": {"wavelength_nm": 1064, "pulse_duration_ns": 0.5, "fluence_J_cm2": 8.0},
+        "numerics": {"max_time_step_s": 5e-12}, "output": {"probe_depths_um": [0.0]}}
+
+
+def scene(**updates):
+    return Scene.from_dict(BASE).with_updates(updates)
+
+
+def quiet(s):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", SphablateWarning)
+        return simulate(s)
+
+
+# ------------------------------------------------------------------ conventions and scene checks
+
+def test_fluence_conventions_and_pulse_energy():
+    w = 10e-6
+    assert peak_fluence("gaussian", 4e4, "peak", w) == 4e4
+    assert peak_fluence("gaussian", 4e4, "average", w) == 8e4
+    assert peak_fluence("top_hat", 4e4, "average", w) == 4e4
+    energy = 5e-6
+    # F0 = 2 E / (pi w^2): the integral of F0 exp(-2 r^2 / w^2) over the plane is E
+    F0 = peak_fluence("gaussian", 0.0, radius=w, pulse_energy=energy)
+    r = np.linspace(0.0, 6 * w, 20001)
+    assert np.trapezoid(F0 * relative_fluence(r, "gaussian", w) * 2 * np.pi * r, r) == pytest.approx(energy, rel=1e-8)
+    assert peak_fluence("top_hat", 0.0, radius=w, pulse_energy=energy) * math.pi * w**2 == pytest.approx(energy)
+    s = Scene.from_dict({"laser": {"spatial_profile": "gaussian", "spot_radius_um": 10, "pulse_energy_uJ": 5}})
+    assert s.peak_fluence_J_m2 == pytest.approx(F0)
+
+
+def test_share_of_a_gaussian_inside_a_square():
+    assert fraction_inside_square("gaussian", 1.0, 1.0, 1.0) == pytest.approx(math.erf(math.sqrt(2)) ** 2)
+    assert fraction_inside_square("top_hat", 1.0, 2.0, 2.0) == pytest.approx(1.0, rel=1e-14)
+    assert fraction_inside_square("top_hat", 1.0, 0.5, 0.5) == pytest.approx(1.0 / math.pi, rel=1e-14)
+    # the strip |x| <= R / sqrt(2) holds 2 (x sqrt(R^2 - x^2) + R^2 asin(x / R)) at x = R / sqrt(2): 1 + pi / 2
+    h = 1.0 / math.sqrt(2.0)
+    assert fraction_inside_square("top_hat", 1.0, h, 2.0) == pytest.approx((1 + math.pi / 2) / math.pi, rel=1e-12)
+
+
+@pytest.mark.parametrize("laser, domain, field", [
+    ({"spatial_profile": "gaussian"}, {}, "laser.spot_radius_um"),
+    ({"spot_radius_um": 3.0}, {}, "laser.spot_radius_um"),
+    ({"pulse_energy_uJ": 3.0}, {}, "laser.pulse_energy_uJ"),
+    ({"spatial_profile": "gaussian", "spot_radius_um": 3.0}, {"dimension": 2, "size_um": [4.8, 10.4]},
+     "laser.spatial_profile"),
+    ({"pulses": 3}, {}, "laser.repetition_rate_kHz"),
+    ({"pulses": 3, "repetition_rate_kHz": 2e5}, {}, "laser.repetition_rate_kHz"),
+    ({"pulses": 0}, {}, "laser.pulses"),
+])
+def test_bad_beam_settings_name_the_field(laser, domain, field):
+    with pytest.raises(SceneError, match=field.replace(".", r"\.")):
+        Scene.from_dict({"laser": laser, "domain": domain})
+
+
+def test_a_train_ends_after_its_last_pulse():
+    s = Scene.from_dict({"laser": {"pulse_duration_ns": 10, "pulses": 3, "repetition_rate_kHz": 1e4}})
+    assert s.end_time_s == pytest.approx(2 * 100e-9 + 10e-9)
+
+
+# ------------------------------------------------------------------ craters
+
+def test_a_very_wide_gaussian_is_the_flat_column_on_the_axis():
+    """Columns model at w = 1 mm: its axis column is the flat 1D column, bitwise; the profile is flat."""
+    flat = quiet(scene(**{"domain.dimension": 1, "domain.size_um": [10.4]}))
+    wide = quiet(scene(**{"laser.spatial_profile": "gaussian", "laser.spot_radius_um": 1000.0}))
+    assert wide.attrs["crater_model"] == "independent 1D columns"
+    assert float(wide["ablation_depth"]) == float(flat["ablation_depth"])
+    assert float(wide["crater_depth"][0]) == float(flat["ablation_depth"])
+    assert np.all(np.diff(wide["crater_depth"].values) <= 0)  # deepest on the axis
+    assert float(wide["crater_depth"][-1]) < float(wide["crater_depth"][0])
+
+
+def test_a_very_wide_gaussian_in_3d_is_the_flat_box():
+    """The same beam on the 3D box (no reduction): within the 1e-5 fluence change across the box."""
+    box = {"domain.dimension": 3, "domain.size_um": [2.4, 2.4, 4.0], "domain.spacing_um": 0.4,
+           "numerics.reduce": False}
+    flat = quiet(scene(**box))
+    wide = quiet(scene(**box, **{"laser.spatial_profile": "gaussian", "laser.spot_radius_um": 1000.0}))
+    assert wide.attrs["crater_model"] == "3D"
+    assert float(wide["ablation_depth"]) == pytest.approx(float(flat["ablation_depth"]), rel=1e-4)
+    assert float(wide["crater_volume"]) == pytest.approx(float(flat["ablation_depth_mean"]) * 1.6e-6**2, rel=1e-3)
+
+
+def test_the_crater_energy_audit_integrates_over_the_radius():
+    s = scene(**{"laser.spatial_profile": "gaussian", "laser.spot_radius_um": 40.0, "numerics.crater_columns": 9})
+    ds = quiet(s)
+    assert abs(float(ds["crater_energy_balance_error"])) < 1e-10
+    # the incident energy is the trapezoid rule of the beam over 0 ... 1.5 w, which approaches the analytic integral
+    w, F0 = 40e-6, 8.0e4
+    exact = 0.5 * math.pi * w**2 * F0 * (1 - math.exp(-2 * 1.5**2))
+    assert float(ds["crater_incident_energy"]) == pytest.approx(exact, rel=0.03)
+    r = ds["radius"].values
+    assert np.allclose(ds["local_fluence"].values, 8.0 * np.exp(-2 * (r / w) ** 2), rtol=1e-12)
+    d = ds["crater_depth"].values
+    diameter = float(ds["crater_diameter"])
+    assert 0 < diameter < 2 * r[-1]
+    k = np.flatnonzero(d < 0.01e-6)[0]
+    assert r[k - 1] <= diameter / 2 <= r[k]
+
+
+def test_the_columns_model_holds_against_3d_on_a_small_spot():
+    """w = 3 um, 0.5 ns, 20 J/cm2 peak: the crater as independent columns against the 3D box (quarter box of
+    12.8 x 12.8 um at 0.2 um). Stated tolerance: axis depth within one spacing (at 0.5 ns the depth moves by
+    whole layers, docs/solver.md), volume within 15 %, diameter within 5 % (measured: 1.2 vs 1.2 um,
+    11.0 vs 9.7 um3, 5.43 vs 5.52 um)."""
+    spot = {"laser.spatial_profile": "gaussian", "laser.spot_radius_um": 3.0, "laser.fluence_J_cm2": 20.0,
+            "domain.size_um": [12.8, 12.8, 4.0], "domain.spacing_um": 0.2}
+    columns = quiet(scene(**spot, **{"numerics.crater_model": "columns"}))
+    box = quiet(scene(**spot, **{"numerics.crater_model": "3d"}))
+    assert columns.attrs["crater_model"] == "independent 1D columns"
+    assert box.attrs["crater_model"] == "3D"
+    assert abs(float(box["ablation_depth"]) - float(columns["ablation_depth"])) <= 0.2e-6
+    assert float(box["crater_volume"]) == pytest.approx(float(columns["crater_volume"]), rel=0.15)
+    assert float(box["crater_diameter"]) == pytest.approx(float(columns["crater_diameter"]), rel=0.05)
+
+
+def test_the_crater_model_choice_and_its_reason_are_recorded():
+    wide = scene(**{"laser.spatial_profile": "gaussian", "laser.spot_radius_um": 40.0})
+    small = scene(**{"laser.spatial_profile": "gaussian", "laser.spot_radius_um": 0.4,
+                     "domain.size_um": [4.8, 4.8, 4.0], "domain.spacing_um": 0.4})
+    assert "independent 1D columns" in quiet(wide).attrs["reduction"]
+    ds = quiet(small)
+    assert ds.attrs["crater_model"] == "3D" and "3D kept" in ds.attrs["reduction"]
+
+
+# ------------------------------------------------------------------ pulse trains
+
+TRAIN_COLUMN = {"domain.dimension": 1, "domain.size_um": [4.0], "domain.spacing_um": 0.2,
+                "numerics.max_time_step_between_pulses_s": 1e-9}
+
+
+def test_pulses_far_apart_each_remove_the_single_pulse_depth():
+    """At 1 MHz the 4 um column returns to 300 K between pulses: each pulse removes what one pulse does."""
+    single = quiet(scene(**TRAIN_COLUMN))
+    train = quiet(scene(**TRAIN_COLUMN, **{"laser.pulses": 3, "laser.repetition_rate_kHz": 1000.0}))
+    d1 = float(single["ablation_depth"])
+    assert train["depth_after_pulse"].size == 3
+    assert np.allclose(train["depth_per_pulse"].values, d1, rtol=0.02)
+    assert np.all(train["surface_temperature_before_pulse"].values < 301.0)
+    assert "act independently" in train.attrs["warnings"]
+    assert abs(float(train["energy_balance_error"])) < 1e-10
+    assert float(train["incident_energy"]) == pytest.approx(3 * 8.0e4, rel=1e-12)
+
+
+def test_pulses_close_together_heat_each_other():
+    """At 200 MHz (5 ns apart) the residual heat of a pulse raises the next one's depth."""
+    single = quiet(scene(**TRAIN_COLUMN))
+    train = quiet(scene(**TRAIN_COLUMN, **{"laser.pulses": 2, "laser.repetition_rate_kHz": 2e5}))
+    assert float(train["surface_temperature_before_pulse"][1]) > 500.0
+    assert float(train["depth_per_pulse"][1]) > float(single["ablation_depth"])
+    assert abs(float(train["energy_balance_error"])) < 1e-10
+
+
+def test_the_step_between_pulses_does_not_cross_a_pulse():
+    """A large step cap between pulses changes nothing while a pulse is on: same depths within 1 %."""
+    small = quiet(scene(**{**TRAIN_COLUMN, "numerics.max_time_step_between_pulses_s": None,
+                           "laser.pulses": 2, "laser.repetition_rate_kHz": 1e5}))
+    large = quiet(scene(**TRAIN_COLUMN, **{"laser.pulses": 2, "laser.repetition_rate_kHz": 1e5}))
+    assert large.attrs["n_steps"] < small.attrs["n_steps"] / 2
+    assert np.allclose(large["depth_after_pulse"], small["depth_after_pulse"], rtol=0.01)
