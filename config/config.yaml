@@ -115,6 +115,17 @@ ablation:
     optics_above_onset: [optics_dielectric_transition, optics_drude_continued, optics_frozen]
     near_critical_resistivity: [full, resistivity_C1]
 
+# Craters of a round spot (snakemake --cores 2 crater; docs/solver.md, "Round spots"): each dataset's
+# fluences as the peak fluences of a Gaussian spot. The cards do not state the experiments' spots, so
+# the spot is an assumption (w = 40 um, named in every figure); at 40 um every dataset's crater is
+# independent 1D columns (the diffusion length is at most 0.21 w / 4, at 35 ns), 16 per run.
+crater:
+  spot_radius_um: 40
+  fluence_convention: peak
+  fluences_per_dataset: 6
+  datasets: all
+  radii: 31
+
 # Input uncertainty (docs/uncertainty.md): `snakemake uncertainty` -> results/<study>/uncertainty.nc and
 # reports/<study>/uncertainty.html (Sobol' indices, claims across the band); with this section Figs 7-10
 # draw the 5-95 % band and metrics.csv scores it. The inputs the paper does not give, each with the

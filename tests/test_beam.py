@@ -174,3 +174,56 @@ def test_the_step_between_pulses_does_not_cross_a_pulse():
     large = quiet(scene(**TRAIN_COLUMN, **{"laser.pulses": 2, "laser.repetition_rate_kHz": 1e5}))
     assert large.attrs["n_steps"] < small.attrs["n_steps"] / 2
     assert np.allclose(large["depth_after_pulse"], small["depth_after_pulse"], rtol=0.01)
+
+
+# ------------------------------------------------------------------ cards and the crater study
+
+def _config():
+    import yaml
+    from pathlib import Path
+
+    repo = Path(__file__).resolve().parents[1]
+    config = {**yaml.safe_load((repo / "config" / "config.yaml").read_text()),
+              **yaml.safe_load((repo / "config" / "quick.yaml").read_text())}
+    config["datasets_dir"] = str(repo / "data" / "experimental")
+    return config, repo
+
+
+def test_the_crater_study_runs_each_dataset_on_the_stated_spot():
+    from sphablate.study.crater import CRATER_VARIANT, make_crater_plan
+
+    config, repo = _config()
+    plan = make_crater_plan(config, basedir=repo)
+    assert {e["dataset"] for e in plan.entries} == set(config["crater"]["datasets"])
+    assert len(plan.runs) == 2 * config["crater"]["fluences_per_dataset"]
+    for run in plan.runs.values():
+        laser, domain = run.scene["laser"], run.scene["domain"]
+        assert run.variant == CRATER_VARIANT
+        assert laser["spatial_profile"] == "gaussian" and laser["spot_radius_um"] == 40
+        # the box 4 w wide (2 w from the axis to the sink layers) and as deep as the study's
+        assert domain["dimension"] == 3 and domain["size_um"][0] >= 4 * 40 and domain["size_um"][-1] == 6.0
+
+
+def test_a_card_may_state_its_beam_and_the_condition_says_so(tmp_path):
+    import shutil
+    import yaml
+    from pathlib import Path
+
+    from sphablate.datasets import DatasetError, load_card
+    from sphablate.study.plan import condition_id, dataset_scene
+
+    source = Path(__file__).resolve().parents[1] / "tests" / "data" / "synthetic"
+    for path in source.iterdir():
+        shutil.copy(path, tmp_path / path.name)
+    card_path = next(tmp_path.glob("*.yaml"))
+    doc = yaml.safe_load(card_path.read_text())
+    doc["beam"] = {"spatial_profile": "gaussian", "spot_radius_um": 20, "pulses": 5, "repetition_rate_kHz": 100}
+    card_path.write_text(yaml.safe_dump(doc))
+    card = load_card(card_path)
+    assert condition_id(card) == "515nm_10ns_gaussian20um_5x100kHz"
+    _, scene = dataset_scene({"datasets": {}, "scene": {}}, card, card.id)
+    assert scene["laser"]["pulses"] == 5 and scene["laser"]["spot_radius_um"] == 20
+    doc["beam"] = {"spatial_profile": "gaussian"}
+    card_path.write_text(yaml.safe_dump(doc))
+    with pytest.raises(DatasetError, match=r"beam: laser\.spot_radius_um"):
+        load_card(card_path)

@@ -18,6 +18,11 @@ target: "Aluminium films 20-50 um thick (packaging films)"
 surface: "Not stated in Zhong et al. 2024."
 depth_measurement: "Not stated in Zhong et al. 2024 (the only source read for this card); to be filled in from the original paper."
 notes: "Low scan speed, overlapping pulses; depth divided by the pulse count. Shown for context: not a single-pulse target (shielding by ejected material is larger with multiple pulses)."
+# The experiment's spot and pulse train (scene laser keys: spatial_profile, spot_radius_um, fluence_convention,
+# pulses, repetition_rate_kHz). Not stated in Zhong et al. 2024, the only source read for this card: the
+# study simulates single pulses of a flat beam, as the paper does.
+beam: null
+beam_note: "Pulse number, repetition rate and spot size not stated in the source read; to be filled in from Lutey et al. 2013 (then the study runs the train as stated)."
 # Solid reflectivity override for the simulation (null: the material's value at this wavelength).
 solid_reflectivity: null
 # Axis units of the source figure, used by import-wpd (check them when digitising).
