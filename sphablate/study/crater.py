@@ -15,9 +15,10 @@ from pathlib import Path
 
 import numpy as np
 
+from sphablate.datasets import load_cards
 from sphablate.scene import merge as _merge
 
-from .plan import Plan, RunSet, StudyError, dataset_scene, fluence_grid, make_plan
+from .plan import Plan, RunSet, StudyError, _selected_ids, dataset_scene, fluence_grid, make_plan
 
 __all__ = ["CRATER_VARIANT", "collect_craters", "make_crater_plan"]
 
@@ -42,15 +43,13 @@ def make_crater_plan(config: dict, plan: Plan | None = None, basedir: str | Path
     if unknown:
         raise StudyError(f"crater: unknown keys {', '.join(unknown)} (allowed: {', '.join(DEFAULTS)})")
     plan = plan or make_plan(config, basedir)
-    select = settings["datasets"]
-    missing = [] if select == "all" else [d for d in select if d not in plan.cards]
-    if missing:
-        raise StudyError(f"crater.datasets: {', '.join(missing)} not among the study's datasets "
-                         f"({', '.join(plan.cards)})")
-    ids = list(plan.cards) if select == "all" else list(select)
+    # chosen among every card of datasets_dir (as the ablation study does), so a study that selects
+    # fewer datasets can still run the crater section it inherits
+    cards = load_cards(Path(basedir) / config["datasets_dir"])
+    ids = _selected_ids({"datasets": {"select": settings["datasets"]}, "datasets_dir": config["datasets_dir"]}, cards)
     runs, entries = RunSet(), []
     for dataset in ids:
-        card = plan.cards[dataset]
+        card = cards[dataset]
         condition, base = dataset_scene(config, card, dataset)
         spot = card.beam or {"spatial_profile": "gaussian", "spot_radius_um": float(settings["spot_radius_um"]),
                              "fluence_convention": settings["fluence_convention"]}
@@ -59,7 +58,7 @@ def make_crater_plan(config: dict, plan: Plan | None = None, basedir: str | Path
             scene = _merge(_merge(base, box), {"laser": {**spot, "fluence_J_cm2": fluence}})
             key = runs.add(condition, CRATER_VARIANT, fluence, scene, f"crater of {dataset} at {fluence:g} J/cm2")
             entries.append({"dataset": dataset, "fluence": fluence, "run": key})
-    return Plan(plan.study, {d: plan.cards[d] for d in ids}, runs.runs, entries, [], [CRATER_VARIANT],
+    return Plan(plan.study, {d: cards[d] for d in ids}, runs.runs, entries, [], [CRATER_VARIANT],
                 plan.evolution, [], {**config, "crater": settings})
 
 

@@ -33,3 +33,10 @@ c515_10ns_25_mirror_beer_extrapolated: {laser: {wavelength_nm: 515, pulse_durati
                                         domain: {dimension: 1, size_um: [8.0]},
                                         numerics: {free_surface: mirror, laser_absorption: beer_lambert,
                                                    surface_temperature: extrapolated}}
+# a Gaussian spot on a mirrored 3D box, and a train of two pulses 5 ns apart (residual heat carried over)
+gaussian_box_3d: {laser: {wavelength_nm: 1064, pulse_duration_ns: 0.5, fluence_J_cm2: 20, spatial_profile: gaussian,
+                          spot_radius_um: 1.5},
+                  domain: {dimension: 3, size_um: [6.4, 6.4, 3.2], spacing_um: 0.4}, numerics: {crater_model: 3d}}
+train_two_pulses: {laser: {wavelength_nm: 1064, pulse_duration_ns: 0.5, fluence_J_cm2: 8, pulses: 2,
+                           repetition_rate_kHz: 200000},
+                   domain: {dimension: 1, size_um: [4.0]}, numerics: {max_time_step_between_pulses_s: 1.0e-9}}
