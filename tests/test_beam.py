@@ -179,8 +179,9 @@ def test_the_step_between_pulses_does_not_cross_a_pulse():
 # ------------------------------------------------------------------ cards and the crater study
 
 def _config():
-    import yaml
     from pathlib import Path
+
+    import yaml
 
     repo = Path(__file__).resolve().parents[1]
     config = {**yaml.safe_load((repo / "config" / "config.yaml").read_text()),
@@ -206,8 +207,9 @@ def test_the_crater_study_runs_each_dataset_on_the_stated_spot():
 
 def test_a_card_may_state_its_beam_and_the_condition_says_so(tmp_path):
     import shutil
-    import yaml
     from pathlib import Path
+
+    import yaml
 
     from sphablate.datasets import DatasetError, load_card
     from sphablate.study.plan import condition_id, dataset_scene

@@ -127,7 +127,7 @@ def test_equality(defaults):
     ({"laser.wavelength_nm": 2500}, ["laser.wavelength_nm = 2500", "<= 2000"]),
     ({"laser.pulse_duration_ns": 0}, ["laser.pulse_duration_ns = 0", "> 0 (ns)"]),
     ({"laser.temporal_profile": "gauss"}, ["laser.temporal_profile = \"gauss\"", "zhong2024"]),
-    ({"laser.spatial_profile": "gaussian"}, ["laser.spatial_profile = \"gaussian\"", "flat"]),
+    ({"laser.spatial_profile": "airy"}, ["laser.spatial_profile = \"airy\"", "flat", "gaussian", "top_hat"]),
     ({"laser.solid_reflectivity": 1.0}, ["laser.solid_reflectivity = 1.0", "< 1"]),
     ({"laser.solid_reflectivity": -0.1}, ["laser.solid_reflectivity = -0.1", ">= 0"]),
     ({"domain.dimension": 4}, ["domain.dimension = 4", "one of 1, 2, 3"]),
