@@ -17,10 +17,12 @@ reaches the last radius.
 """
 
 import math
+import warnings
 
 import numpy as np
 import xarray as xr
 
+from ..errors import SphablateWarning
 from ..physics.beam import relative_fluence
 
 #: radii of a gaussian's columns span 0 ... COLUMN_SPAN w (F / F0 = exp(-2 x 1.5^2) = 1.1 % at the end)
@@ -59,8 +61,14 @@ def simulate_columns(scene, reason, progress=None, check_memory=True):
     local = scene.peak_fluence_J_m2 * relative_fluence(r, laser["spatial_profile"], radius)
     runs = {}
     for k, fluence in enumerate(local):
-        if fluence not in runs:  # a top_hat's columns inside the rim are one run
-            runs[fluence] = simulate(column_scene(scene, fluence), progress if k == 0 else None, check_memory)
+        if fluence in runs:  # a top_hat's columns inside the rim are one run
+            continue
+        if k == 0:  # the axis column warns as the scene would (scope, a depth capped by the box)
+            runs[fluence] = simulate(column_scene(scene, fluence), progress, check_memory)
+            continue
+        with warnings.catch_warnings():  # off the axis: lower fluences, shallower (no scope or box warnings)
+            warnings.simplefilter("ignore", SphablateWarning)
+            runs[fluence] = simulate(column_scene(scene, fluence), None, check_memory)
     columns = [runs[f] for f in local]
     axis = columns[0]
     weights = _ring_weights(r)
