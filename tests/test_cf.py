@@ -34,6 +34,17 @@ def _run_file(path):
     write_netcdf_atomic(simulate(scene), path)
 
 
+def _crater_train_file(path):
+    """A Gaussian crater (independent columns) of a two-pulse train: the radius and pulse variables."""
+    from sphablate.solver import simulate
+
+    scene = Scene.from_dict({"laser": {"spatial_profile": "gaussian", "spot_radius_um": 40, "pulses": 2,
+                                       "repetition_rate_kHz": 5e4},
+                             "domain": {"dimension": "auto", "size_um": [4.8, 4.8, 6.0]},
+                             "numerics": {"crater_columns": 4}})
+    write_netcdf_atomic(simulate(scene), path)
+
+
 def _depths_file(path):
     plan = make_plan(yaml.safe_load((REPO / "config" / "quick.yaml").read_text()), REPO)
     # made-up scalars: this test is about the file format, not the numbers
@@ -51,7 +62,8 @@ def _property_file(path):
     write_netcdf_atomic(property_table(materials.load("aluminium")), path)
 
 
-KINDS = {"run": _run_file, "depths": _depths_file, "optics": _optics_file, "properties": _property_file}
+KINDS = {"run": _run_file, "crater_train": _crater_train_file, "depths": _depths_file, "optics": _optics_file,
+         "properties": _property_file}
 
 
 @pytest.fixture(scope="module")
