@@ -785,6 +785,14 @@ class Scene:
         laser = self._data["laser"]
         return 1e-3 / laser["repetition_rate_kHz"] if laser["pulses"] > 1 else math.inf
 
+    @property
+    def pulse_windows_s(self) -> list[tuple[float, float]]:
+        """(start, end) [s] of each pulse, k / f and k / f + tau, that ends within the run."""
+        laser, end = self._data["laser"], self.end_time_s
+        tau, period = laser["pulse_duration_ns"] * 1e-9, self.pulse_period_s
+        starts = [k * period if k else 0.0 for k in range(laser["pulses"])]
+        return [(start, start + tau) for start in starts if start + tau <= end * (1 + 1e-12)]
+
     def resolved(self) -> tuple[Scene, str]:
         """(this scene with ``domain.spacing_um: auto`` replaced by the spacing it stands for, the reason);
         (the scene itself, "") when the spacing is a number."""

@@ -20,17 +20,13 @@ import math
 import warnings
 
 import numpy as np
-import xarray as xr
 
 from ..errors import SphablateWarning
 from ..physics.beam import relative_fluence
+from .output import _var, balance_sides
 
 #: radii of a gaussian's columns span 0 ... COLUMN_SPAN w (F / F0 = exp(-2 x 1.5^2) = 1.1 % at the end)
 COLUMN_SPAN = 1.5
-
-
-def _var(dims, values, units, long_name):
-    return xr.Variable(dims, np.asarray(values), {"units": units, "long_name": long_name})
 
 
 def column_radii(scene):
@@ -74,10 +70,7 @@ def simulate_columns(scene, reason, progress=None, check_memory=True):
     weights = _ring_weights(r)
     audit = {name: float(np.sum(weights * [float(c[name]) for c in columns]))
              for name in ("incident_energy", "absorbed_energy")}
-    left = np.array([float(c["absorbed_energy"] - c["surface_loss_energy"] - c["evaporation_latent_energy"])
-                     for c in columns])
-    right = np.array([float(c["enthalpy_change"] + c["evaporation_sensible_energy"] + c["ejected_enthalpy"]
-                            + c["boundary_sink_energy"]) for c in columns])
+    left, right = np.array([[float(side) for side in balance_sides(c)] for c in columns]).T
     L, R = float(np.sum(weights * left)), float(np.sum(weights * right))
     profile = {name: np.array([float(c[source]) for c in columns]) for name, source in (
         ("depth", "ablation_depth"), ("pe", "depth_phase_explosion"), ("evaporation", "depth_evaporation"),
@@ -111,9 +104,8 @@ def _ring_weights(r):
 def crater_variables(scene, radius, local_fluence, profile, volume):
     """The crater's Dataset variables from its depth profile [m] on ``radius`` [m]."""
     threshold = scene.get("output.crater_depth_threshold_um") * 1e-6
-    coords = {"radius": xr.Variable(("radius",), radius, {"units": "m", "long_name": "distance from the beam axis"})}
     return {
-        **coords,
+        "radius": _var(("radius",), radius, "m", "distance from the beam axis"),
         "local_fluence": _var(("radius",), local_fluence * 1e-4, "J/cm2", "incident fluence at the radius"),
         "crater_depth": _var(("radius",), profile["depth"], "m", "ablation depth at the radius"),
         "crater_depth_phase_explosion": _var(("radius",), profile["pe"], "m",
@@ -165,14 +157,14 @@ def box_crater_variables(run):
     mult = column_multiplicity(lat)
     ring = np.floor(run.column_radius / lat.spacing + 1e-9).astype(np.int64)
     used = np.unique(ring)
-    weight = np.array([mult[ring == k].sum() for k in used])
+    weight = np.bincount(ring, mult)[used]
 
     def ring_mean(values):
-        return np.array([np.sum((mult * values)[ring == k]) for k in used]) / weight
+        return np.bincount(ring, mult * values)[used] / weight
 
-    where = np.searchsorted(run.columns.number, cols)
-    profile = {"depth": ring_mean(total), "pe": ring_mean(pe), "evaporation": ring_mean(evap),
-               "peak": np.array([run.columns.peak[where][ring == k].max() for k in used])}
+    peak = np.full(ring.max() + 1, -np.inf)
+    np.maximum.at(peak, ring, run.columns.peak)  # columns.number is the irradiated columns, in order
+    profile = {"depth": ring_mean(total), "pe": ring_mean(pe), "evaporation": ring_mean(evap), "peak": peak[used]}
     radius = ring_mean(run.column_radius)
     laser = run.scene.data["laser"]
     local = run.cfg.fluence * relative_fluence(radius, laser["spatial_profile"], laser["spot_radius_um"] * 1e-6)

@@ -28,6 +28,15 @@ def _var(dims, values, units, long_name, **extra):
     return xr.Variable(dims, np.asarray(values), {"units": units, "long_name": long_name, **extra})
 
 
+def balance_sides(terms):
+    """(absorbed - surface loss - evaporation latent, enthalpy change + evaporated sensible + ejected + sink)
+    of audit terms by name (floats, or a run's Dataset)."""
+    left = terms["absorbed_energy"] - terms["surface_loss_energy"] - terms["evaporation_latent_energy"]
+    right = (terms["enthalpy_change"] + terms["evaporation_sensible_energy"] + terms["ejected_enthalpy"]
+             + terms["boundary_sink_energy"])
+    return left, right
+
+
 def energy_audit(run):
     """The audit terms [J m-2 of irradiated area] and the relative balance error."""
     area = run.lattice.irradiated_columns.size * run.lattice.column_area
@@ -38,9 +47,7 @@ def energy_audit(run):
         "evaporation_sensible_energy": a.evaporation_sensible / area, "ejected_enthalpy": a.ejected / area,
         "boundary_sink_energy": a.sink / area, "enthalpy_change": run.enthalpy_inventory() / area,
     }
-    left = terms["absorbed_energy"] - terms["surface_loss_energy"] - terms["evaporation_latent_energy"]
-    right = (terms["enthalpy_change"] + terms["evaporation_sensible_energy"] + terms["ejected_enthalpy"]
-             + terms["boundary_sink_energy"])
+    left, right = balance_sides(terms)
     scale = max(abs(terms["absorbed_energy"]), abs(left), abs(right), 1e-300)
     return terms, (left - right) / scale
 
@@ -137,16 +144,15 @@ def train_variables(ds, scene):
     pulse removed, the axis surface temperature when each pulse starts (the residual heat of the ones
     before; the first starts at 300 K), and the mean depth per pulse. Pulses that end after the run are left out."""
     t = ds["time"].values
-    period, duration = scene.pulse_period_s, scene.get("laser.pulse_duration_ns") * 1e-9
-    ends = [k * period + duration for k in range(scene.get("laser.pulses")) if k * period + duration <= t[-1]]
+    windows = scene.pulse_windows_s
 
-    def at(values, time):  # the history holds each pulse's start and end exactly
+    def at(values, time):  # the history holds each pulse's start and end exactly (run.pulse_marks)
         return float(values[np.argmin(np.abs(t - time))])
 
-    after = np.array([at(ds["depth"].values, end) for end in ends])
-    before = np.array([at(ds["surface_temperature"].values, end - duration) for end in ends])
+    after = np.array([at(ds["depth"].values, end) for _, end in windows])
+    before = np.array([at(ds["surface_temperature"].values, start) for start, _ in windows])
     return {
-        "pulse": _var(("pulse",), np.arange(1, len(ends) + 1, dtype=np.int32), "1", "pulse number"),
+        "pulse": _var(("pulse",), np.arange(1, len(windows) + 1, dtype=np.int32), "1", "pulse number"),
         "depth_after_pulse": _var(("pulse",), after, "m", "ablation depth on the beam axis at the end of the pulse"),
         "depth_per_pulse": _var(("pulse",), np.diff(after, prepend=0.0), "m",
                                 "depth removed on the beam axis by the pulse"),

@@ -1,6 +1,6 @@
 """Model reduction: simulate only what a scene requires (``numerics.reduce``, ``domain.dimension: auto``).
 
-Three reductions, each recorded with its reason in the output attributes:
+Four reductions, each recorded with its reason in the output attributes:
 
 - **symmetry** (exact): the beam (flat, or round and centred) on a box centred on the axis is symmetric
   in x and y, so only x >= 0 (and y >= 0) is simulated, neighbours across a plane
@@ -12,8 +12,7 @@ Three reductions, each recorded with its reason in the output attributes:
   h(T_m) + L_v by evaporation);
 - **dimension** (``dimension: auto`` only): when LATERAL_REACH diffusion lengths are
   shorter than the distance from the axis to the cold side layers, the sides cannot
-  influence the axis and a 1D column gives the axis depth; otherwise 3D is kept.
-
+  influence the axis and a 1D column gives the axis depth; otherwise 3D is kept;
 - **crater columns** (a gaussian or top_hat spot, dimension 3 or auto): when the lateral diffusion
   length is short against the length over which the fluence changes (:func:`crater_columns`),
   each radius is an independent 1D column at its local fluence F(r) (:mod:`.crater`).

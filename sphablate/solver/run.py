@@ -118,7 +118,6 @@ class Run:
         # kernels the diagnostics call from Python
         advance(0.0, 0.0, 0, self.cfg, mat.params, self.sweep, self.particles, self.fields, self.stencil, self.columns,
                 self.padded, self.partials, self.clock, self.audit)
-        self.axis_surface()
         self.record(self.probe_layers([0.0]))
         #: [s] building the run: compiling or loading the kernels, the material, the reductions (not part of
         #: the run's wall time)
@@ -141,14 +140,14 @@ class Run:
         """
         threads = numba.get_num_threads()
         self.threads = max(1, min(threads, self.lattice.n_particles // MIN_PARTICLES_PER_THREAD))
-        if self.threads == threads:
-            self._advance_to(t_stop, t_stop if t_cap is None else t_cap, progress, end_time)
-            return
-        numba.set_num_threads(self.threads)
+        switch = self.threads != threads  # setting the count costs ~10 us: only when it changes
+        if switch:
+            numba.set_num_threads(self.threads)
         try:
             self._advance_to(t_stop, t_stop if t_cap is None else t_cap, progress, end_time)
         finally:
-            numba.set_num_threads(threads)
+            if switch:
+                numba.set_num_threads(threads)
 
     def _advance_to(self, t_stop, t_cap, progress, end_time):
         while self.time < t_stop * (1.0 - 1e-14):
@@ -207,14 +206,11 @@ class Run:
     def record(self, probe_layers):
         """One history point now: time [s], mean axis depth [m], axis surface temperature [K] and
         reflectivity, incident intensity [W/m2], temperatures [K] at the ``probe_layers``."""
-        cols, nz = self.lattice.axis_columns, self.cfg.nz
-        depth = diagnostics.column_depths(cols, self.lattice.spacing, nz, self.particles.state, self.particles.mfrac,
-                                          self.columns.top)[0].mean()
-        Ts, R = self.axis_surface()
         cfg = self.cfg
-        return (self.time, float(depth), Ts, R, train_intensity(self.time, cfg.fluence, cfg.duration, cfg.pulses,
-                                                                cfg.period),
-                diagnostics.probe_temperatures(cols, probe_layers, nz, self.fields.T))
+        Ts, R = self.axis_surface()
+        return (self.time, float(self.column_depths()[0].mean()), Ts, R,
+                train_intensity(self.time, cfg.fluence, cfg.duration, cfg.pulses, cfg.period),
+                diagnostics.probe_temperatures(self.lattice.axis_columns, probe_layers, cfg.nz, self.fields.T))
 
     def enthalpy_inventory(self):
         """sum m_i h_i over particles still in the target [J per unit lateral measure]."""
@@ -264,14 +260,11 @@ def output_schedule(end, interval, snapshot_times, marks=()):
 
 
 def pulse_marks(scene):
-    """The times [s] a train's history holds exactly: the start k / f of each pulse after the first and the
-    end k / f + tau of each pulse, within the run (one pulse: ())."""
-    laser = scene.data["laser"]
-    if laser["pulses"] == 1:
+    """The times [s] a train's history holds exactly: the start and end of each pulse within the run, but
+    the first start (one pulse: ())."""
+    if scene.get("laser.pulses") == 1:
         return ()
-    starts = [k * scene.pulse_period_s for k in range(1, laser["pulses"])]
-    ends = [k * scene.pulse_period_s + laser["pulse_duration_ns"] * 1e-9 for k in range(laser["pulses"])]
-    return tuple(sorted(t for t in starts + ends if t <= scene.end_time_s))
+    return tuple(sorted({t for window in scene.pulse_windows_s for t in window} - {0.0}))
 
 
 #: a train's pulses count as independent when the axis surface is within this of the ambient temperature [K]
