@@ -748,9 +748,13 @@ class Scene:
         """
         notes = []
         for key, (low, high, unit) in VALIDATED_RANGES.items():
-            value = self.get(key)
+            # the fluence the paper's flat patch had is the fluence on the axis, F0, whatever the convention or
+            # the pulse energy it is given by
+            value = self.peak_fluence_J_m2 * 1e-4 if key == "laser.fluence_J_cm2" else self.get(key)
+            name = "the peak fluence F0" if key == "laser.fluence_J_cm2" and abs(value - self.get(key)) > 1e-12 \
+                else key
             if not low <= value <= high:
-                notes.append(f"{key} = {value:g} {unit} is outside {low:g}-{high:g} {unit}, the range over which "
+                notes.append(f"{name} = {value:g} {unit} is outside {low:g}-{high:g} {unit}, the range over which "
                              "Zhong et al. (2024) validated the model against experiment: the result is an "
                              "extrapolation")
         return notes

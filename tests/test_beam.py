@@ -68,6 +68,15 @@ def test_bad_beam_settings_name_the_field(laser, domain, field):
         Scene.from_dict({"laser": laser, "domain": domain})
 
 
+def test_the_validated_range_is_checked_on_the_peak_fluence():
+    spot = {"spatial_profile": "gaussian", "spot_radius_um": 10.0}
+    assert Scene.from_dict({"laser": {**spot, "fluence_J_cm2": 30.0, "fluence_convention": "average"}}) \
+        .scope_warnings()[0].startswith("the peak fluence F0 = 60 J/cm2 is outside")
+    assert Scene.from_dict({"laser": {**spot, "fluence_J_cm2": 30.0}}).scope_warnings() == []
+    # 1 uJ on w = 10 um: F0 = 2 E / (pi w^2) = 0.64 J/cm2, inside, whatever fluence_J_cm2 says
+    assert Scene.from_dict({"laser": {**spot, "fluence_J_cm2": 100.0, "pulse_energy_uJ": 1.0}}).scope_warnings() == []
+
+
 def test_a_train_ends_after_its_last_pulse():
     s = Scene.from_dict({"laser": {"pulse_duration_ns": 10, "pulses": 3, "repetition_rate_kHz": 1e4}})
     assert s.end_time_s == pytest.approx(2 * 100e-9 + 10e-9)
