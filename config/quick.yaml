@@ -38,6 +38,16 @@ variants:
     numerics: {surface_detection: divergence}
   lattice_density:           # the fixed lattice's density m/dx^3 in the SPH sums instead of rho(T)
     physics: {density_in_conduction: lattice}
+  # -- what the paper leaves out and names as the cause of its disagreements (Sec. 4): one piece on --
+  plume_shielding:           # the evaporated vapour and ejected droplets attenuate the beam (Beer-Lambert)
+    physics: {plume_shielding: true}
+  rough_surface:             # Colina et al.'s 0.7 um roughness (every dataset), V-groove absorption
+    physics: {surface_roughness_um: 0.7}
+  plume_fast_expansion:      # shielding with the plume growing at 3 c_s (a free plume's front) instead of c_s
+    physics: {plume_shielding: true}
+    material_parameters: {plume_expansion_mach_number: 3.0}
+  rough_surface_40deg:       # 0.7 um with RSm = 6.67 um: 40-degree facets, 65 % of rays reflected twice
+    physics: {surface_roughness_um: 0.7, roughness_spacing_um: 6.67}
   # -- uncertain inputs (docs/physics_notes.md Sec. 5); a value equal to the material's own shares full's runs --
   Tc_6000: {material_parameters: {critical_temperature_K: 6000}}
   Tc_6700: {material_parameters: {critical_temperature_K: 6700}}   # Morel 2009 (the default material)
@@ -67,7 +77,8 @@ ablation:
              no_dielectric_transition, no_heat_loss, divergence_surface, lattice_density,
              Tc_6000, Tc_6700, Tc_7150, Tc_7500, ideal_reflectivity, practical_reflectivity,
              paper_vapour_pressure, handbook_vapour_pressure, optics_dielectric_transition,
-             optics_drude_continued, optics_frozen, resistivity_C1]
+             optics_drude_continued, optics_frozen, resistivity_C1, plume_shielding, rough_surface,
+             plume_fast_expansion, rough_surface_40deg]
   datasets: [lutey2013_1064nm_0p5ns, colina2011_1064nm_35ns]
   fluence_points: 3
   extra_fluences:
@@ -80,6 +91,8 @@ ablation:
     vapour_pressure_constants: [paper_vapour_pressure, handbook_vapour_pressure]
     optics_above_onset: [optics_dielectric_transition, optics_drude_continued, optics_frozen]
     near_critical_resistivity: [full, resistivity_C1]
+    plume_expansion: [plume_shielding, plume_fast_expansion]
+    roughness_facet_slope: [full, rough_surface_40deg, rough_surface]
 
 # Speed/accuracy at the quick resolution (CI): 1D columns 6 um deep, spacings 0.4/0.2/0.1 um,
 # two lasers, 32 runs of < 1 s each (solver). Every key is restated (merged over config/config.yaml).

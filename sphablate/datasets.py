@@ -18,6 +18,7 @@ A dataset is two files in one directory (``data/experimental/`` by default):
     surface: ...
     depth_measurement: ...
     solid_reflectivity: null                 # optional override of the material's R
+    surface_roughness_um: 0.7                # optional: the target's Ra as the source states it (metadata)
     beam: {spatial_profile: gaussian, spot_radius_um: 15, fluence_convention: peak,   # optional: the
            pulses: 1, repetition_rate_kHz: null}                                      # experiment's spot/train
     figure_units: {fluence: J/cm2, depth: um}   # axis units of the source figure
@@ -84,6 +85,7 @@ _OPTIONAL = {
     "pulse_duration_note": (str, type(None)), "notes": (str, type(None)),
     "solid_reflectivity": (int, float, type(None)), "figure_units": dict,
     "accept_depth_um": list, "synthetic": bool, "beam": (dict, type(None)), "beam_note": (str, type(None)),
+    "surface_roughness_um": (int, float, type(None)),
 }
 #: the laser keys of the scene a card's ``beam`` may set (what the experiment's spot and pulse train were)
 BEAM_KEYS = ("spatial_profile", "spot_radius_um", "fluence_convention", "pulses", "repetition_rate_kHz")
@@ -251,6 +253,9 @@ def _card_errors(doc: Any, path: Path) -> list[str]:
     R = doc.get("solid_reflectivity")
     if R is not None and not 0 <= R < 1:
         errors.append(f"{path}: solid_reflectivity = {R} must be in [0, 1)")
+    Ra = doc.get("surface_roughness_um")
+    if Ra is not None and not Ra >= 0:
+        errors.append(f"{path}: surface_roughness_um = {Ra} must be >= 0 (the target's Ra in um) or null")
     errors += _beam_errors(doc.get("beam") or {}, path)
     units = doc.get("figure_units") or {}
     if set(units) - {"fluence", "depth"}:

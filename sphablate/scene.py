@@ -288,6 +288,17 @@ SPEC: dict[str, Any] = {
         "heat_loss": Param(True, "heat loss at the free surface", _Bool()),
         "density_in_conduction": Param("temperature", "density used in heat conduction",
                                        _Choice("temperature", "lattice")),
+        "plume_shielding": Param(
+            False, "shielding by the removed material above the surface: the evaporated vapour (inverse "
+            "bremsstrahlung, Saha ionisation) and the phase-explosion droplets (Rayleigh absorption) attenuate "
+            "the beam (Beer-Lambert); false: the paper's model, the light reaches the surface", _Bool()),
+        "surface_roughness_um": Param(
+            0.0, "arithmetic mean roughness Ra of the target; > 0 raises the absorption by reflections between "
+                 "the asperities (V-groove model); 0: smooth, the paper's model", _Number(0, unit="um")),
+        "roughness_spacing_um": Param(
+            None, "mean spacing RSm of the roughness profile (facet slope tan = 8 Ra / RSm, at most 45 degrees); "
+                  "null: 8 Ra, 45-degree facets, the model's upper bound on the absorption",
+            _Number(0, low_open=True, unit="um", nullable=True)),
     },
     "numerics": {
         "max_time_step_s": Param(5.0e-12, "upper bound of the time step",
@@ -581,6 +592,17 @@ def _check_beam(data: dict) -> list[str]:
     return []
 
 
+def _check_roughness(data: dict) -> list[str]:
+    from sphablate.physics.roughness import MAX_FACET_SLOPE_DEG, facet_slope_deg
+
+    ra, rsm = data["physics"]["surface_roughness_um"], data["physics"]["roughness_spacing_um"]
+    if ra > 0 and rsm is not None and facet_slope_deg(ra, rsm) > MAX_FACET_SLOPE_DEG + 1e-9:
+        return [_error("physics.roughness_spacing_um", rsm, f"must be >= 8 x physics.surface_roughness_um = "
+                       f"{8 * ra:g} um: the facets would be steeper ({facet_slope_deg(ra, rsm):.1f} degrees) than "
+                       "the 45 degrees the V-groove model holds for")]
+    return []
+
+
 # Checks across keys, each run only when the keys it reads are individually valid.
 _CROSS_CHECKS = (
     (("domain.dimension", "domain.size_um", "domain.spacing_um", "domain.boundary_layers", "material",
@@ -592,6 +614,7 @@ _CROSS_CHECKS = (
     (("material", "material_parameters"), _check_material),
     (("laser.spatial_profile", "laser.spot_radius_um", "laser.pulse_energy_uJ", "laser.pulses",
       "laser.repetition_rate_kHz", "laser.pulse_duration_ns", "domain.dimension"), _check_beam),
+    (("physics.surface_roughness_um", "physics.roughness_spacing_um"), _check_roughness),
 )
 
 

@@ -244,7 +244,7 @@ def test_ablation_plan_shares_runs(name):
 def test_quick_ablation_is_cheap():
     abl = make_ablation_plan(_config("quick"), basedir=REPO)
     assert all(run.dimension == 1 for run in abl.runs.values())
-    assert len(abl.runs) <= 160
+    assert len(abl.runs) <= 200
 
 
 def test_ablation_plan_errors():

@@ -15,7 +15,9 @@ pulse_mode: single
 fluence_range_J_cm2: [9, 46.5]
 source_figure: "Zhong et al. 2024 Fig. 10 (the paper's ref. [23])"
 target: "Aluminium"
-surface: "Roughness 0.7 um (Zhong et al. 2024, Sec. 4); the simulated target is smooth."
+surface: "Roughness 0.7 um (Zhong et al. 2024, Sec. 4); the simulated target is smooth except in the ablation variant rough_surface."
+# The target's roughness [um], as the source states it (Zhong et al. 2024, Sec. 4; taken as Ra); null: not stated.
+surface_roughness_um: 0.7
 depth_measurement: "Not stated in Zhong et al. 2024 (the only source read for this card); to be filled in from the original paper."
 notes: "Single pulse. Fig. 10 also shows the model without evaporation (green squares)."
 # Solid reflectivity override for the simulation (null: the material's value at this wavelength).

@@ -33,6 +33,7 @@ from numba import njit
 from sphablate.physics.laser import fluence_between
 from sphablate.physics.losses import heat_loss_flux
 from sphablate.physics.optics import absorption_coefficient, reflectivity
+from sphablate.physics.roughness import profile_double_reflection_fraction, rough_reflectivity
 from sphablate.physics.thermo import conductivity, density, effective_heat_capacity, temperature
 
 __all__ = ["geometric_grid", "solve_column"]
@@ -72,8 +73,8 @@ def _surface_temperature(T, centres, widths):
 
 
 @njit(cache=True)
-def _march(h, widths, p, rho0, t_end, fluence, duration, wavelength, solid_R, fresnel, heat_loss, beer_lambert,
-           lattice_density, sample_dt, samples, peak):
+def _march(h, widths, p, rho0, t_end, fluence, duration, wavelength, solid_R, fresnel, double_fraction, heat_loss,
+           beer_lambert, lattice_density, sample_dt, samples, peak):
     n = h.size
     centres = np.empty(n)
     z = 0.0
@@ -108,7 +109,7 @@ def _march(h, widths, p, rho0, t_end, fluence, duration, wavelength, solid_R, fr
         dt_limit = min(dt_limit, 0.2 * rho0 * widths[n - 1] ** 2 * c[n - 1] / k[n - 1])
         dt = dt_limit
         Ts = _surface_temperature(T, centres, widths)
-        R = reflectivity(Ts, wavelength, solid_R, fresnel, p)
+        R = rough_reflectivity(reflectivity(Ts, wavelength, solid_R, fresnel, p), double_fraction)
         incident = fluence_between(t, t + dt, fluence, duration) / dt  # mean intensity over the step, W/m2
         q = (1.0 - R) * incident
         loss = heat_loss_flux(Ts, p) if heat_loss else 0.0
@@ -150,7 +151,7 @@ def solve_column(scene, widths=None, deposition: str = "surface", samples: int =
     Parameters
     ----------
     scene : sphablate.scene.Scene
-        Laser, material, ``physics`` switches (``fresnel_reflectivity``, ``heat_loss``,
+        Laser, material, ``physics`` switches (``fresnel_reflectivity``, ``heat_loss``, the roughness,
         ``density_in_conduction``, ``dielectric_transition``, ``temperature_dependent_properties``)
         and the column depth (``domain.size_um[-1]`` minus the sink layers) are taken from it.
     widths : array, optional
@@ -190,6 +191,8 @@ def solve_column(scene, widths=None, deposition: str = "surface", samples: int =
     peak = np.array([material.parameters["ambient_temperature_K"]])
     absorbed, lost, sunk = _march(h, widths, material.params, rho0, end, las["fluence_J_cm2"] * 1e4,
                                   las["pulse_duration_ns"] * 1e-9, wavelength, solid_R, phy["fresnel_reflectivity"],
+                                  profile_double_reflection_fraction(phy["surface_roughness_um"],
+                                                                     phy["roughness_spacing_um"]),
                                   phy["heat_loss"], deposition == "beer_lambert",
                                   phy["density_in_conduction"] == "lattice", end / (samples - 1), table, peak)
     return {"time": table[:, 0], "surface_temperature": table[:, 1], "peak_surface_temperature": float(peak[0]),

@@ -6,6 +6,7 @@ import numpy as np
 from numba import njit
 
 from ..physics import losses, optics, removal, thermo
+from ..physics.constants import ELEMENTARY_CHARGE
 from ..physics.optics import ABOVE_ONSET_MODELS, MAX_WAVELENGTH_M, MIN_WAVELENGTH_M
 from .schema import MaterialError, check_document
 
@@ -24,6 +25,8 @@ KernelParams = namedtuple(
         "solid_resistivity_T", "solid_resistivity", "liquid_resistivity_T", "liquid_resistivity",
         "seg_T", "seg_c", "seg_s", "seg_h",
         "ld_plasma_energy", "ld_f", "ld_gamma", "ld_omega",
+        "ionisation_energy", "partition_ratio", "electron_neutral_cross_section", "knudsen_temperature_ratio",
+        "plume_mach_number",
     ],
 )
 
@@ -203,6 +206,11 @@ class Material:
             ld_f=np.array(so["oscillator_strengths"]),
             ld_gamma=np.array(so["damping_eV"]),
             ld_omega=np.array(so["resonance_eV"]),
+            ionisation_energy=par["ionisation_energy_eV"] * ELEMENTARY_CHARGE,
+            partition_ratio=par["ion_to_neutral_partition_ratio"],
+            electron_neutral_cross_section=par["electron_neutral_absorption_cross_section_m5"],
+            knudsen_temperature_ratio=par["knudsen_layer_temperature_ratio"],
+            plume_mach_number=par["plume_expansion_mach_number"],
         )
 
     # ------------------------------------------------------------------ thermophysics

@@ -52,6 +52,11 @@ PARAMETERS = {
     "liquid_resistivity_linear_to_K": POSITIVE,
     "optics_above_onset": tuple(ABOVE_ONSET_MODELS),
     "solid_reflectivity_override": OPTIONAL_REFLECTIVITY,
+    "ionisation_energy_eV": POSITIVE,
+    "ion_to_neutral_partition_ratio": POSITIVE,
+    "electron_neutral_absorption_cross_section_m5": POSITIVE,
+    "knudsen_layer_temperature_ratio": FRACTION,
+    "plume_expansion_mach_number": POSITIVE,
 }
 
 TABLES = (

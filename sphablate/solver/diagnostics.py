@@ -10,9 +10,8 @@ Python a record cost 0.38 ms, compiled 0.17 ms (``python benchmarks/bench_solver
 import numpy as np
 from numba import njit
 
-from ..physics.optics import reflectivity
 from .lattice import EJECTED, EVAPORATED
-from .step import surface_temperature
+from .step import surface_reflectivity, surface_temperature
 
 
 @njit(cache=True)
@@ -61,7 +60,7 @@ def axis_surface(cols, cfg, p, particles, fields, columns):
         Ts = surface_temperature(cols[a] * nz + min(t, nz - 1), t + 1 < last, cfg, p, particles.mfrac,
                                  particles.state, fields.T)
         T_sum += Ts
-        R_sum += reflectivity(Ts, cfg.wavelength, cfg.solid_reflectivity, cfg.fresnel, p)
+        R_sum += surface_reflectivity(Ts, cfg, p)
     return T_sum / cols.size, R_sum / cols.size
 
 

@@ -4,7 +4,8 @@ Scalars: ablation_depth (beam axis), ablation_depth_mean (irradiated area),
 depth_phase_explosion (by mass), depth_evaporation, depth_phase_explosion_layers
 (whole ejected layers), peak_surface_temperature,
 absorbed_energy, energy_balance_error. On ``time``: depth, surface_temperature,
-reflectivity, intensity; temperature_probe on (time, probe_depth). On
+reflectivity, intensity; temperature_probe on (time, probe_depth). With plume shielding:
+plume_transmission on ``time``, shielding_onset_time and shielding_onset_intensity. On
 (snapshot_time, particle) when snapshots were asked for: x, y, z, temperature,
 state, mass_fraction. Attributes: the full scene (YAML), package version, git
 commit, lattice and run statistics.
@@ -14,7 +15,8 @@ The energy audit [J m-2 of irradiated area] closes as
     absorbed - surface_loss - evaporation_latent
         = enthalpy_change + evaporation_sensible + ejected_enthalpy + boundary_sink
 
-and ``energy_balance_error`` is (left - right) / absorbed.
+and ``energy_balance_error`` is (left - right) / absorbed. The light splits as
+incident = reflected + plume absorbed + absorbed (the plume term 0 without shielding).
 """
 
 import numpy as np
@@ -42,7 +44,8 @@ def energy_audit(run):
     area = run.lattice.irradiated_columns.size * run.lattice.column_area
     a = run.audit
     terms = {
-        "incident_energy": a.incident / area, "absorbed_energy": a.absorbed / area,
+        "incident_energy": a.incident / area, "reflected_energy": a.reflected / area,
+        "plume_absorbed_energy": a.plume / area, "absorbed_energy": a.absorbed / area,
         "surface_loss_energy": a.loss / area, "evaporation_latent_energy": a.evaporation_latent / area,
         "evaporation_sensible_energy": a.evaporation_sensible / area, "ejected_enthalpy": a.ejected / area,
         "boundary_sink_energy": a.sink / area, "enthalpy_change": run.enthalpy_inventory() / area,
@@ -50,6 +53,28 @@ def energy_audit(run):
     left, right = balance_sides(terms)
     scale = max(abs(terms["absorbed_energy"]), abs(left), abs(right), 1e-300)
     return terms, (left - right) / scale
+
+
+#: the axis plume's transmission below which shielding counts as begun [1]
+SHIELDING_ONSET_TRANSMISSION = 0.99
+
+
+def shielding_variables(hist_t, history):
+    """The axis plume's transmission on ``time`` and when shielding begins: the first history time its
+    transmission is below SHIELDING_ONSET_TRANSMISSION, and the incident intensity then (NaN if never)."""
+    Tr = np.asarray(history["plume_transmission"])
+    below = np.flatnonzero(Tr < SHIELDING_ONSET_TRANSMISSION)
+    first = below[0] if below.size else None
+    onset_t = np.nan if first is None else hist_t[first]
+    onset_I = np.nan if first is None else history["intensity"][first]
+    begun = f"the first history time the transmission on the beam axis is below {SHIELDING_ONSET_TRANSMISSION:g}"
+    return {
+        "plume_transmission": _var(("time",), Tr, "1", "transmission of the plume above the surface on the beam "
+                                   "axis, exp(-tau) of its vapour and droplets"),
+        "shielding_onset_time": _var((), onset_t, "s", f"time shielding begins: {begun} (NaN: never)"),
+        "shielding_onset_intensity": _var((), onset_I, "W m-2", f"incident intensity when shielding begins: "
+                                          f"{begun} (NaN: never)"),
+    }
 
 
 def build_dataset(run, hist_t, history, probes, snap_t, snapshots, provenance):
@@ -86,6 +111,8 @@ def build_dataset(run, hist_t, history, probes, snap_t, snapshots, provenance):
     }
     for name, value in terms.items():
         data[name] = _var((), value, "J m-2", name.replace("_", " ") + " per irradiated area (energy audit)")
+    if run.cfg.plume_shielding:
+        data.update(shielding_variables(hist_t, history))
     coords = {
         # elapsed time since the pulse starts: no CF standard_name/axis, which would demand a reference date
         "time": _var(("time",), hist_t, "s", "simulated time since the start of the pulse: the end of the first "

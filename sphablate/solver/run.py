@@ -11,7 +11,7 @@ import numpy as np
 
 from .. import __version__, materials
 from ..errors import SimulationError, SphablateWarning
-from ..physics import beam
+from ..physics import beam, plume, roughness
 from ..physics.laser import train_intensity
 from . import crater, diagnostics, output, reduction, resources, state, sweep
 from .lattice import ACTIVE, EJECTED, Lattice
@@ -66,6 +66,11 @@ class Run:
         solid_R = las["solid_reflectivity"]
         self.solid_reflectivity = float(mat.solid_reflectivity(self.wavelength) if solid_R is None else solid_R)
         self.reduction = reduction.plan(scene, mat, self.solid_reflectivity)
+        T_pe = mat.phase_explosion_temperature
+        #: [m^2/kg] absorption per mass of the ejected droplets, liquid at the phase-explosion temperature
+        n_R, n_I = mat.refractive_index(T_pe, self.wavelength)
+        self.droplet_absorption = plume.droplet_mass_absorption(complex(n_R, n_I), float(mat.density(T_pe)),
+                                                                self.wavelength)
         red = self.reduction
         counts = [round(side / dom["spacing_um"]) for side in red.size_um]
         full_shape = tuple(counts) if red.dimension == 3 else (counts[0] if red.dimension == 2 else 1, 1, counts[-1])
@@ -93,6 +98,9 @@ class Run:
             spacing=lat.spacing, extrapolated_surface=num["surface_temperature"] == "extrapolated",
             pulses=las["pulses"], period=scene.pulse_period_s,
             max_dt_dark=num["max_time_step_between_pulses_s"] or num["max_time_step_s"],
+            plume_shielding=phy["plume_shielding"], droplet_absorption=self.droplet_absorption,
+            double_reflection_fraction=roughness.profile_double_reflection_fraction(
+                phy["surface_roughness_um"], phy["roughness_spacing_um"]),
         )
         # with a d-dimensional measure the particle mass is per unit of the missing lateral extent
         self.cfg = self.cfg._replace(m0=rho0 * lat.particle_measure)
@@ -182,10 +190,14 @@ class Run:
         first_sink = nz - self.lattice.boundary_layers
         return bool(np.any(self.columns.top[self.columns.number] >= first_sink - self.lattice.reach))
 
+    @property
+    def _axis_entries(self):
+        """Positions of the beam-axis columns among the irradiated columns (in the Columns arrays)."""
+        return np.searchsorted(self.columns.number, self.lattice.axis_columns)
+
     def peak_surface_temperature(self):
         """Highest temperature [K] a surface particle on the beam axis reached at the end of a step."""
-        where = np.searchsorted(self.columns.number, self.lattice.axis_columns)
-        return float(self.columns.peak[where].max())
+        return float(self.columns.peak[self._axis_entries].max())
 
     def axis_surface(self):
         """(temperature [K], reflectivity) of the surface on the beam axis (means over the axis columns), the
@@ -205,12 +217,14 @@ class Run:
 
     def record(self, probe_layers):
         """One history point now: time [s], mean axis depth [m], axis surface temperature [K] and
-        reflectivity, incident intensity [W/m2], temperatures [K] at the ``probe_layers``."""
+        reflectivity, incident intensity [W/m2], temperatures [K] at the ``probe_layers``, the axis plume's
+        transmission [1] (1 without plume shielding)."""
         cfg = self.cfg
         Ts, R = self.axis_surface()
         return (self.time, float(self.column_depths()[0].mean()), Ts, R,
                 train_intensity(self.time, cfg.fluence, cfg.duration, cfg.pulses, cfg.period),
-                diagnostics.probe_temperatures(self.lattice.axis_columns, probe_layers, cfg.nz, self.fields.T))
+                diagnostics.probe_temperatures(self.lattice.axis_columns, probe_layers, cfg.nz, self.fields.T),
+                float(self.columns.transmission[self._axis_entries].mean()))
 
     def enthalpy_inventory(self):
         """sum m_i h_i over particles still in the target [J per unit lateral measure]."""
@@ -325,7 +339,7 @@ def simulate(scene, progress=None, check_memory=True):
     _, snap_t, stops = output_schedule(end, scene.history_interval_s,
                                        [t * 1e-9 for t in scene.get("output.snapshot_times_ns")], marks)
     exact = [t for t, is_history, is_snapshot in stops if is_snapshot or t == end or t in marks]
-    names = ("time", "depth", "surface_temperature", "reflectivity", "intensity", "probe")
+    names = ("time", "depth", "surface_temperature", "reflectivity", "intensity", "probe", "plume_transmission")
     history = {name: [] for name in names}
     probe_layers = run.probe_layers(probes)
     snapshots = []

@@ -79,6 +79,15 @@ Columns = _bundle("Columns", "The surface of each irradiated column and its per-
     "dm": "(n_cols,) mass evaporated from the surface particle in the step [kg]",
     "beam": "(n_cols,) the column's incident fluence over the peak fluence F(r)/F0 "
             "(:func:`sphablate.physics.beam.relative_fluence`) [1]",
+    "transmission": "(n_cols,) transmission of the plume above the column at the step's start, exp(-tau) "
+                    "(1 without physics.plume_shielding) [1]",
+    "vapour_share": "(n_cols,) the vapour's part of the plume's optical depth, tau_v / tau [1]",
+    "plume_atoms": "(n_cols,) evaporated atoms above the column per area [1/m^2]",
+    "plume_energy": "(n_cols,) thermal and ionisation energy of that vapour per area [J/m^2]",
+    "plume_thickness": "(n_cols,) thickness of the vapour slab [m]",
+    "plume_temperature": "(n_cols,) temperature of the vapour [K] (0 while there is none)",
+    "plume_droplets": "(n_cols,) mass ejected by phase explosion above the column per area [kg/m^2]",
+    "plume_heat": "(n_cols,) laser energy the vapour absorbed in the step per area [J/m^2]",
 })
 
 ColumnPartials = _bundle(
@@ -111,7 +120,9 @@ Clock = _bundle("Clock", "The progress of a run (0-d arrays).", {
 
 Audit = _bundle("Audit", "The energy audit accumulators since t = 0 (0-d arrays) [J].", {
     "incident": "laser energy incident on the irradiated columns [J]",
-    "absorbed": "absorbed laser energy, (1 - R) times the incident [J]",
+    "reflected": "laser energy reflected by the surface and leaving through the plume [J]",
+    "plume": "laser energy absorbed in the plume (physics.plume_shielding; vapour and droplets) [J]",
+    "absorbed": "laser energy absorbed by the target, (1 - R) times what reaches the surface [J]",
     "loss": "surface heat loss (Eq. 9) [J]",
     "evaporation_latent": "latent heat L_v dm taken by evaporation [J]",
     "evaporation_sensible": "enthalpy dm h carried off by the evaporated mass [J]",
@@ -139,7 +150,10 @@ def new_columns(number, n_lattice_columns, ambient, max_shares=3, beam=None):
     return Columns(number=number, top=np.zeros(n_lattice_columns, dtype=np.int64), peak=np.full(n, ambient),
                    R=np.zeros(n), mdot=np.zeros(n), loss=np.zeros(n), n_shares=np.zeros(n, dtype=np.int64),
                    share_index=np.zeros((n, max_shares), dtype=np.int64), share=np.zeros((n, max_shares)),
-                   dm=np.zeros(n), beam=np.ones(n) if beam is None else np.asarray(beam, dtype=float))
+                   dm=np.zeros(n), beam=np.ones(n) if beam is None else np.asarray(beam, dtype=float),
+                   transmission=np.ones(n), vapour_share=np.zeros(n), plume_atoms=np.zeros(n),
+                   plume_energy=np.zeros(n), plume_thickness=np.zeros(n), plume_temperature=np.zeros(n),
+                   plume_droplets=np.zeros(n), plume_heat=np.zeros(n))
 
 
 def new_partials(n_lattice_columns):

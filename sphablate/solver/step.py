@@ -9,9 +9,10 @@ One step from t to t + dt (Zhong et al. 2024, Secs 3.1-3.4):
    opposite signs (:mod:`.sweep`), so conduction conserves the total enthalpy to
    round-off.
 3. Surface of each irradiated column (its topmost active particle, temperature T_s):
-   absorbed laser energy (1 - R(T_s)) A int_t^{t+dt} I dt (Eqs 11-12, the exact
-   pulse integral), Hertz-Knudsen mass loss dm = mdot(T_s) A dt (Eq. 15, from the
-   liquid only: below T_m the flux is < 1e-8 kg m-2 s-1) carrying its enthalpy and
+   absorbed laser energy (1 - R(T_s)) Tr A int_t^{t+dt} I dt (Eqs 11-12, the exact
+   pulse integral; R raised by roughness, Tr the plume's transmission, 1 without
+   shielding), Hertz-Knudsen mass loss dm = mdot(T_s) A dt (Eq. 15, from the liquid
+   only: below T_m the flux is < 1e-8 kg m-2 s-1) carrying its enthalpy and
    taking L_v dm from the column, and the Eq. 9 loss. The net energy enters the
    column's top spacing: with the voxel rule (paper Fig. 2) a particle of mass
    fraction f absorbs the fraction f and the one below it 1 - f (linear absorption
@@ -35,7 +36,8 @@ the stencil reach), :func:`update_properties` (1), :func:`surface_rates` (3, at 
 :func:`step_limits` and :func:`smallest_step` (4: |dT| and diffusion limits),
 :func:`deposit` (3, over [t, t + dt]), :func:`update_enthalpy` and
 :func:`collect_columns` (5 and the boundary sink), :func:`evaporate` and
-:func:`phase_explosion` (5: removal, the surface temperature peak), :func:`tick`.
+:func:`phase_explosion` (5: removal, the surface temperature peak), :func:`plume_update` (with
+``physics.plume_shielding``: the removed material's transmission for the next step), :func:`tick`.
 The parallel stages loop over lattice columns and leave per-column results in
 :class:`~.state.ColumnPartials`, reduced serially in column order, so results do not
 depend on the number of threads.
@@ -46,10 +48,13 @@ from collections import namedtuple
 
 from numba import njit, prange
 
+from ..physics.constants import BOLTZMANN
 from ..physics.laser import time_to_next_pulse, train_fluence_between, train_intensity
 from ..physics.losses import heat_loss_flux
 from ..physics.optics import absorption_coefficient, reflectivity
+from ..physics.plume import expand_plume, vapour_optical_depth
 from ..physics.removal import ejection_velocity, evaporation_flux
+from ..physics.roughness import rough_reflectivity
 from ..physics.thermo import conductivity, density, heat_capacity, metal_conductivity, temperature
 from .lattice import ACTIVE, BOUNDARY, EJECTED, EVAPORATED
 from .sweep import conduction, copy_mirror_ghosts, diffusion_may_limit
@@ -62,7 +67,7 @@ StepConfig = namedtuple(
         "duration", "fresnel", "evaporation", "phase_explosion", "heat_loss", "lattice_density", "voxel",
         "max_dt", "max_dT", "max_mass_fraction", "rho0", "m0", "measure", "area", "divergence_threshold",
         "interval_pairs", "beer_lambert", "mirror_surface", "spacing", "extrapolated_surface", "pulses", "period",
-        "max_dt_dark",
+        "max_dt_dark", "plume_shielding", "droplet_absorption", "double_reflection_fraction",
     ],
 )
 
@@ -244,6 +249,15 @@ def face_temperature(T_top, T_below, f, p):
     return min(T_top + (T_top - T_below) * f / (f + 1.0), p.critical_temperature)
 
 
+@njit(cache=True)
+def surface_reflectivity(Ts, cfg, p):
+    """Reflectivity [1] of the surface at T_s [K]: R(T_s) of the smooth surface (:func:`~sphablate.physics.optics.
+    reflectivity`), raised by the reflections between the asperities of a rough one
+    (:func:`~sphablate.physics.roughness.rough_reflectivity`; none on a smooth surface)."""
+    return rough_reflectivity(reflectivity(Ts, cfg.wavelength, cfg.solid_reflectivity, cfg.fresnel, p),
+                              cfg.double_reflection_fraction)
+
+
 @njit(parallel=True, cache=True)
 def surface_rates(t, cfg, p, particles, fields, stencil, columns):
     """Per irradiated column at time t [s], the reflectivity, evaporation flux, heat loss and
@@ -261,6 +275,7 @@ def surface_rates(t, cfg, p, particles, fields, stencil, columns):
     col_n = columns.n_shares
     col_idx = columns.share_index
     col_share = columns.share
+    col_Tr = columns.transmission
     nz = cfg.nz
     last = nz - cfg.boundary_layers
     I_t = train_intensity(t, cfg.fluence, cfg.duration, cfg.pulses, cfg.period)
@@ -271,12 +286,12 @@ def surface_rates(t, cfg, p, particles, fields, stencil, columns):
             continue
         i = c * nz + top[c]
         Ts = surface_temperature(i, top[c] + 1 < last, cfg, p, particles.mfrac, particles.state, T)
-        col_R[a] = reflectivity(Ts, cfg.wavelength, cfg.solid_reflectivity, cfg.fresnel, p)
+        col_R[a] = surface_reflectivity(Ts, cfg, p)
         col_mdot[a] = evaporation_flux(Ts, p) if (cfg.evaporation and Ts >= p.melting_point) else 0.0
         col_loss[a] = heat_loss_flux(Ts, p) * cfg.area if cfg.heat_loss else 0.0
         col_n[a] = surface_shares(c, top[c], cfg, p, stencil, particles, fields, col_idx[a], col_share[a])
-        q = ((1.0 - col_R[a]) * I_t * col_beam[a] * cfg.area - p.latent_heat_vaporisation * col_mdot[a] * cfg.area
-             - col_loss[a])
+        q = ((1.0 - col_R[a]) * col_Tr[a] * I_t * col_beam[a] * cfg.area
+             - p.latent_heat_vaporisation * col_mdot[a] * cfg.area - col_loss[a])
         for b in range(col_n[a]):
             source[col_idx[a, b]] += col_share[a, b] * q
 
@@ -459,8 +474,13 @@ def smallest_step(dt, partials):
 @njit(cache=True)
 def deposit(t, dt, cfg, p, particles, fields, columns, audit):
     """The surface energy [J] of [t, t + dt] (exact pulse integral) into fields.source, in
-    place of the power at t; the evaporated mass [kg] into columns.dm; incident, absorbed, loss and
-    latent heat into the audit."""
+    place of the power at t; the evaporated mass [kg] into columns.dm; incident, reflected, plume, absorbed,
+    loss and latent heat into the audit.
+
+    Through a plume of transmission Tr the surface receives Tr E of the incident E and absorbs (1 - R) Tr E;
+    the reflected R Tr E crosses the plume again, so R Tr^2 E leaves and the plume absorbs
+    (1 - Tr) E + R Tr (1 - Tr) E, the vapour its share tau_v / tau of it (columns.plume_heat [J/m^2]).
+    """
     mfrac, source = particles.mfrac, fields.source
     number, top = columns.number, columns.top
     col_n, col_idx, col_share = columns.n_shares, columns.share_index, columns.share
@@ -475,7 +495,14 @@ def deposit(t, dt, cfg, p, particles, fields, columns, audit):
         c = number[a]
         i = c * nz + top[c]
         incident = incident_peak * columns.beam[a]
-        absorbed = (1.0 - columns.R[a]) * incident
+        Tr = columns.transmission[a]
+        through = Tr * incident
+        absorbed = (1.0 - columns.R[a]) * through
+        reflected = columns.R[a] * through
+        plume = incident - through + reflected * (1.0 - Tr)
+        audit.reflected[()] += reflected * Tr
+        audit.plume[()] += plume
+        columns.plume_heat[a] = columns.vapour_share[a] * plume / cfg.area
         dm = min(columns.mdot[a] * cfg.area * dt, mfrac[i] * cfg.m0)
         latent = p.latent_heat_vaporisation * dm
         loss = columns.loss[a] * dt
@@ -532,10 +559,11 @@ def collect_columns(partials, clock, audit):
 
 
 @njit(cache=True)
-def evaporate(t_end, cfg, particles, columns, audit):
+def evaporate(t_end, cfg, p, particles, columns, audit):
     """The evaporated mass columns.dm leaves each surface particle with its enthalpy
     (audit.evaporation_sensible [J]); one left with no mass is flagged EVAPORATED at t_end [s] and
-    the particle below becomes the surface."""
+    the particle below becomes the surface. With plume shielding the mass joins the column's vapour,
+    with (3/2) k T_v per atom at the Knudsen-layer temperature T_v (:mod:`sphablate.physics.plume`)."""
     h, mfrac, state, t_eject = particles.h, particles.mfrac, particles.state, particles.t_eject
     number, top = columns.number, columns.top
     nz = cfg.nz
@@ -548,6 +576,10 @@ def evaporate(t_end, cfg, particles, columns, audit):
         if dm > 0.0:
             m = mfrac[i] * cfg.m0
             audit.evaporation_sensible[()] += dm * h[i]
+            if cfg.plume_shielding:
+                atoms = dm / (p.atomic_mass * cfg.area)
+                columns.plume_atoms[a] += atoms
+                columns.plume_energy[a] += atoms * 1.5 * BOLTZMANN * p.knudsen_temperature_ratio * temperature(h[i], p)
             mfrac[i] = (m - dm) / cfg.m0
             if mfrac[i] <= 1e-12:
                 audit.evaporation_sensible[()] += mfrac[i] * cfg.m0 * h[i]
@@ -580,10 +612,30 @@ def phase_explosion(t_end, cfg, p, particles, columns, audit):
             if not cfg.phase_explosion or Ti < T_pe:
                 break
             audit.ejected[()] += mfrac[i] * cfg.m0 * h[i]
+            columns.plume_droplets[a] += mfrac[i] * cfg.m0 / cfg.area
             state[i] = EJECTED
             particles.t_eject[i] = t_end
             particles.v_eject[i] = ejection_velocity(Ti, p)
             top[c] += 1
+
+
+@njit(cache=True)
+def plume_update(dt, cfg, p, columns):
+    """Each column's plume after the step dt [s]: the laser energy its vapour absorbed (columns.plume_heat)
+    added, the slab expanded and cooled (:func:`~sphablate.physics.plume.expand_plume`), and its
+    transmission exp(-(tau_v + tau_d)) and vapour share for the next step: tau_v of the Saha-ionised vapour
+    (:func:`~sphablate.physics.plume.vapour_optical_depth`), tau_d = kappa_d sigma_d of the droplets."""
+    for a in range(columns.number.size):
+        energy, thickness, T = expand_plume(columns.plume_atoms[a], columns.plume_energy[a] + columns.plume_heat[a],
+                                            columns.plume_thickness[a], dt, p)
+        columns.plume_energy[a] = energy
+        columns.plume_thickness[a] = thickness
+        columns.plume_temperature[a] = T
+        columns.plume_heat[a] = 0.0
+        tau_v = vapour_optical_depth(columns.plume_atoms[a], thickness, T, cfg.wavelength, p)
+        tau = tau_v + cfg.droplet_absorption * columns.plume_droplets[a]
+        columns.transmission[a] = math.exp(-tau)
+        columns.vapour_share[a] = tau_v / tau if tau > 0.0 else 0.0
 
 
 @njit(cache=True)
@@ -636,8 +688,10 @@ def advance(t_stop, t_cap, max_steps, cfg, p, sp, particles, fields, stencil, co
         deposit(t, dt, cfg, p, particles, fields, columns, audit)
         update_enthalpy(dt, cfg, depth, min(cfg.nz, depth + sp.reach), particles, fields, sp, padded, partials)
         collect_columns(partials, clock, audit)
-        evaporate(t + dt, cfg, particles, columns, audit)
+        evaporate(t + dt, cfg, p, particles, columns, audit)
         phase_explosion(t + dt, cfg, p, particles, columns, audit)
+        if cfg.plume_shielding:
+            plume_update(dt, cfg, p, columns)
         tick(clock, t + dt)
         steps += 1
     update_properties(cfg, p, cfg.nz, particles, fields, sp, padded)

@@ -40,3 +40,9 @@ gaussian_box_3d: {laser: {wavelength_nm: 1064, pulse_duration_ns: 0.5, fluence_J
 train_two_pulses: {laser: {wavelength_nm: 1064, pulse_duration_ns: 0.5, fluence_J_cm2: 8, pulses: 2,
                            repetition_rate_kHz: 200000},
                    domain: {dimension: 1, size_um: [4.0]}, numerics: {max_time_step_between_pulses_s: 1.0e-9}}
+# what the paper leaves out: shielding by the removed material, a rough target (40-degree facets)
+c515_10ns_25_plume_shielding: {laser: {wavelength_nm: 515, pulse_duration_ns: 10, fluence_J_cm2: 25},
+                               domain: {dimension: 1, size_um: [8.0]}, physics: {plume_shielding: true}}
+c1064_35ns_17p4_rough: {laser: {wavelength_nm: 1064, pulse_duration_ns: 35, fluence_J_cm2: 17.4},
+                        domain: {dimension: 1, size_um: [8.0]},
+                        physics: {surface_roughness_um: 0.7, roughness_spacing_um: 6.67}}

@@ -105,6 +105,33 @@ parameters:
       null: the Lorentz-Drude value below for the scene's wavelength (an ideal film:
       0.918 at 515 nm, 0.950 at 1064 nm); real, unpolished surfaces reflect less
       (~0.8 at 1064 nm, Benavides et al. 2013), which a scene or dataset can set
+  ionisation_energy_eV:
+    value: 5.985769
+    source: "first ionisation energy of Al I, NIST Atomic Spectra Database (Kramida, Ralchenko, Reader and NIST ASD Team), ionization energies; used by the plume's Saha equation (physics.plume_shielding)"
+  ion_to_neutral_partition_ratio:
+    value: 0.1666667
+    choice: >-
+      U_II / U_I of the Saha equation from the ground terms alone (NIST ASD): Al II 3s2 1S0
+      (g = 1) over Al I 3s2 3p 2P (J = 1/2 and 3/2, g = 2 + 4, 112 cm-1 apart, both populated at
+      plume temperatures); excited states, which raise both sums above ~1 eV, are left out
+  electron_neutral_absorption_cross_section_m5:
+    value: 1.0e-46
+    choice: >-
+      Q = 1e-36 cm5 of the electron-neutral inverse bremsstrahlung alpha = (1 - exp(-h nu / kT)) Q n_e n_0,
+      the order of magnitude taken by nanosecond-ablation plume models (Bogaerts, Chen, Gijbels & Vertes,
+      Spectrochim. Acta B 58 (2003) 1867; Marla, Bhandarkar & Joshi, Appl. Phys. A 116 (2014) 273, the
+      paper's ref. [8]); not measured for Al, so an input of the uncertainty study
+  knudsen_layer_temperature_ratio:
+    value: 0.67
+    source: >-
+      vapour temperature behind the Knudsen layer over the surface temperature for strong evaporation
+      into vacuum (Mach 1 outflow): 0.67 (Anisimov, Sov. Phys. JETP 27 (1968) 182; Knight, AIAA J. 17 (1979) 519)
+  plume_expansion_mach_number:
+    value: 1.0
+    choice: >-
+      the vapour slab grows at its sound speed (Mach 1 at the Knudsen layer's edge, Knight 1979): the
+      front of a freely expanding plume is faster (up to 2 c / (gamma - 1) = 3 c), which dilutes the
+      vapour and weakens shielding, so 1 is the strongly shielding end
 
 tables:
   solid_density_kg_m3:

@@ -1,0 +1,121 @@
+"""Plume shielding (physics.plume_shielding): the vapour's Saha ionisation and inverse bremsstrahlung
+against hand calculations, the limit with nothing removed, monotone attenuation, and the energy audit."""
+
+import math
+
+import numpy as np
+import pytest
+
+from sphablate import materials
+from sphablate.physics import plume
+from sphablate.physics.constants import BOLTZMANN, ELECTRON_MASS
+from sphablate.solver import simulate
+
+P = materials.load("aluminium").params
+
+
+def test_free_free_coefficient_is_rybicki_lightman_by_hand():
+    """alpha_ff = 3.692e8 T^-1/2 n_e n_i nu^-3 (1 - exp(-h nu / kT)) cm^-1 (cgs, Eq. 5.18b) at 11600 K,
+    n_e = n_i = 1.5e19 cm^-3, 1064 nm: 34.5 cm^-1 x (1 - e^-1.165), checked in cgs by hand."""
+    T, n_e_cgs, nu = 11600.0, 1.5e19, 2.99792458e10 / 1064e-7
+    stimulated = 1.0 - math.exp(-6.62607015e-27 * nu / (1.380649e-16 * T))
+    by_hand_per_cm = 3.692e8 * n_e_cgs**2 / (math.sqrt(T) * nu**3) * stimulated
+    assert by_hand_per_cm == pytest.approx(34.5 * stimulated, rel=2e-3)
+    # the kernel with the e-n term off, at the Saha fraction x of a vapour of 1.5e25 m^-3 (n_e = x n)
+    p = P._replace(electron_neutral_cross_section=0.0)
+    n = 1.5e25 / plume.saha_ionisation_fraction(1.5e25, T, p)
+    x = plume.saha_ionisation_fraction(n, T, p)
+    alpha = plume.inverse_bremsstrahlung_coefficient(n, T, 1064e-9, p)
+    assert alpha == pytest.approx(by_hand_per_cm * 100 * (x * n / 1.5e25) ** 2, rel=1e-6)
+
+
+def test_fixed_vapour_column_transmits_the_textbook_beer_lambert_value():
+    """A slab of N atoms/m2 over H at T: Tr = exp(-alpha H), alpha from Saha x and both IB terms by hand."""
+    T, n, H = 9000.0, 1e25, 20e-6
+    h = 6.62607015e-34
+    S = 2 * P.partition_ratio * (2 * math.pi * ELECTRON_MASS * BOLTZMANN * T / h**2) ** 1.5 * math.exp(
+        -P.ionisation_energy / (BOLTZMANN * T))
+    x = (-S / n + math.sqrt((S / n) ** 2 + 4 * S / n)) / 2  # root of x^2 / (1 - x) = S / n
+    assert x**2 / (1 - x) == pytest.approx(S / n, rel=1e-9)
+    nu = 299792458.0 / 1064e-9
+    stim = 1 - math.exp(-h * nu / (BOLTZMANN * T))
+    n_e, n_0 = x * n, (1 - x) * n
+    alpha = stim * (3.692e-2 * n_e**2 / (math.sqrt(T) * nu**3) + P.electron_neutral_cross_section * n_e * n_0)
+    tau = plume.vapour_optical_depth(n * H, H, T, 1064e-9, P)
+    assert plume.saha_ionisation_fraction(n, T, P) == pytest.approx(x, rel=1e-9)
+    assert math.exp(-tau) == pytest.approx(math.exp(-alpha * H), rel=1e-9)
+
+
+def test_saha_fraction_rises_with_temperature_and_falls_with_density():
+    x_T = [plume.saha_ionisation_fraction(1e25, T, P) for T in (3000, 6000, 12000, 24000)]
+    x_n = [plume.saha_ionisation_fraction(n, 12000, P) for n in (1e22, 1e24, 1e26)]
+    assert np.all(np.diff(x_T) > 0) and np.all(np.diff(x_n) < 0)
+    assert 0 < min(x_T) and max(x_T) < 1
+
+
+def test_plume_temperature_inverts_the_energy_per_atom():
+    for n, T in [(1e24, 5000.0), (1e26, 20000.0), (1e22, 80000.0)]:
+        e = plume.energy_per_atom(n, T, P)
+        assert plume.plume_temperature(e, n, P) == pytest.approx(T, rel=1e-9)
+
+
+@pytest.mark.parametrize("column", ["atoms", "thickness_fixed_density"])
+def test_attenuation_is_monotone_in_the_removed_column(column):
+    """More vapour in the beam (at fixed T), or the same density over a longer path: lower transmission."""
+    T, H = 8000.0, 10e-6
+    atoms = np.geomspace(1e18, 1e23, 12)
+    if column == "atoms":
+        tau = [plume.vapour_optical_depth(N, H, T, 532e-9, P) for N in atoms]
+    else:
+        tau = [plume.vapour_optical_depth(1e25 * h, h, T, 532e-9, P) for h in np.geomspace(1e-7, 1e-3, 12)]
+    assert np.all(np.diff(tau) > 0)
+
+
+def test_droplet_absorption_is_the_rayleigh_limit():
+    """kappa = 6 pi Im[(eps - 1)/(eps + 2)] / (lambda rho); a non-absorbing index gives 0."""
+    m, rho, wl = complex(2.0, 10.0), 2000.0, 1e-6
+    eps = m * m
+    assert plume.droplet_mass_absorption(m, rho, wl) == pytest.approx(
+        6 * math.pi / (wl * rho) * ((eps - 1) / (eps + 2)).imag, rel=1e-12)
+    assert plume.droplet_mass_absorption(complex(1.5, 0.0), rho, wl) == 0.0
+
+
+def _scene(make_scene, fluence, **physics):
+    return make_scene(laser={"wavelength_nm": 1064, "pulse_duration_ns": 10, "fluence_J_cm2": fluence},
+                      domain={"dimension": 1, "size_um": [6.0], "spacing_um": 0.2}, physics=physics)
+
+
+def test_without_removed_material_shielding_changes_nothing(make_scene):
+    """Below the melting point nothing leaves the target: the run with plume shielding is identical."""
+    off = simulate(_scene(make_scene, 0.3))
+    on = simulate(_scene(make_scene, 0.3, plume_shielding=True))
+    assert float(off["ablation_depth"]) == 0.0
+    for name in ("surface_temperature", "temperature_probe", "absorbed_energy", "reflected_energy"):
+        np.testing.assert_array_equal(on[name].values, off[name].values)
+    assert float(on["plume_absorbed_energy"]) == 0.0
+    assert np.all(on["plume_transmission"].values == 1.0)
+    assert np.isnan(float(on["shielding_onset_time"]))
+    assert "plume_transmission" not in off
+
+
+def test_shielding_audit_closes_and_lowers_the_depth(make_scene):
+    """At 30 J/cm2 the plume takes energy: incident = reflected + plume + absorbed to round-off, the
+    target's audit closes below 1e-10, less reaches the target and the depth falls."""
+    off = simulate(_scene(make_scene, 30.0))
+    on = simulate(_scene(make_scene, 30.0, plume_shielding=True))
+    terms = {k: float(on[k]) for k in ("incident_energy", "reflected_energy", "plume_absorbed_energy",
+                                          "absorbed_energy")}
+    closure = terms["incident_energy"] - terms["reflected_energy"] - terms["plume_absorbed_energy"] - terms[
+        "absorbed_energy"]
+    assert abs(closure) < 1e-10 * terms["incident_energy"]
+    assert abs(float(on["energy_balance_error"])) < 1e-10
+    assert terms["plume_absorbed_energy"] > 0.01 * terms["incident_energy"]
+    assert float(on["absorbed_energy"]) < float(off["absorbed_energy"])
+    assert float(on["ablation_depth"]) < float(off["ablation_depth"])
+    onset = float(on["shielding_onset_time"])
+    Tr = on["plume_transmission"]
+    assert float(Tr.sel(time=onset)) < 0.99 and np.all(Tr.where(Tr["time"] < onset, drop=True).values >= 0.99)
+    assert on["shielding_onset_intensity"].attrs["units"] == "W m-2"
+    # without shielding the same split holds with no plume term
+    assert float(off["reflected_energy"]) + float(off["absorbed_energy"]) == pytest.approx(
+        float(off["incident_energy"]), rel=1e-12)
