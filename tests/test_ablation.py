@@ -51,6 +51,22 @@ def test_depth_changes():
     assert table.loc[("full", 3.0), "change_um"] == 0.0
 
 
+def test_omission_effects_name_the_direction_c9_asks_for():
+    datasets = ["lutey2013_515nm_10ns_single", "colina2011_1064nm_35ns"]
+    full = [[1.0, 2.0, 4.0], [0.2, 1.0, 2.0]]
+    shielded = [[0.9, 1.5, 3.0], [0.2, 0.8, 1.0]]  # lower at the high end: toward C9 on Fig. 7's set
+    rough = [[1.1, 2.0, 4.0], [0.1, 1.2, 2.1]]  # lower at 35 ns's low end: away from C9 on Fig. 10's set
+    c = cube(datasets, ["full", "plume_shielding", "rough_surface"], [5.0, 20.0, 35.0],
+             [[full[i], shielded[i], rough[i]] for i in range(2)])
+    table = ablation.omission_effects(c).set_index(["variant", "dataset"])
+    assert table.loc[("plume_shielding", datasets[0]), "c9"] == "toward"
+    assert table.loc[("plume_shielding", datasets[0]), "highest_change_um"] == pytest.approx(-1.0)
+    assert table.loc[("plume_shielding", datasets[1]), "c9"] == "no statement"
+    assert table.loc[("rough_surface", datasets[1]), "c9"] == "away"
+    assert table.loc[("rough_surface", datasets[1]), "lowest_change_percent"] == pytest.approx(-50.0)
+    assert table.loc[("rough_surface", datasets[0]), "lowest_fluence_J_cm2"] == 5.0
+
+
 def test_sensitivity_ranks_by_spread():
     full = [1.0, 2.0]
     c = cube(["a"], ["full", "t1", "t2", "r1", "v1"], [1, 2],

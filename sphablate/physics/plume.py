@@ -34,8 +34,9 @@ PLANCK = 2.0 * math.pi * PLANCK_REDUCED_EV_S * ELEMENTARY_CHARGE
 #: free-free absorption constant of Rybicki & Lightman, Radiative Processes in Astrophysics (Wiley 1979)
 #: Eq. 5.18b, 3.692e8 in cgs (cm^-1 with n in cm^-3), in SI: alpha [1/m] = C T^-1/2 Z^2 n_e n_i nu^-3 g_ff
 FREE_FREE_SI = 3.692e8 * 1e2 * 1e-12
-#: bisection steps of the plume temperature (relative bracket 2^-60)
-TEMPERATURE_ITERATIONS = 60
+#: most iterations, and the relative tolerance on the energy per atom, of the plume temperature
+TEMPERATURE_ITERATIONS = 100
+TEMPERATURE_TOLERANCE = 1e-13
 
 
 @njit(cache=True)
@@ -67,18 +68,39 @@ def energy_per_atom(n, T, p):
 @njit(cache=True)
 def plume_temperature(e, n, p):
     """The temperature [K] at which the vapour at n [1/m^3] holds e [J] per atom (:func:`energy_per_atom`,
-    increasing in T), by bisection between (e - E_i) / (3 k) and e / (1.5 k); 0 for e <= 0."""
+    increasing in T); 0 for e <= 0.
+
+    Root of energy_per_atom(n, T) = e bracketed by (e - E_i) / (3 k) and e / (1.5 k), found by the
+    Illinois variant of regula falsi (Dowell & Jarratt, BIT 11 (1971) 168), to a relative 1e-13 of e.
+    """
     if e <= 0.0:
         return 0.0
     hi = e / (1.5 * BOLTZMANN)
     lo = max(1e-3 * hi, (e - p.ionisation_energy) / (3.0 * BOLTZMANN))
+    f_lo = energy_per_atom(n, lo, p) - e
+    f_hi = energy_per_atom(n, hi, p) - e
+    if f_lo >= 0.0:
+        return lo
+    side = 0
+    T = hi
     for _ in range(TEMPERATURE_ITERATIONS):
-        mid = 0.5 * (lo + hi)
-        if energy_per_atom(n, mid, p) > e:
-            hi = mid
+        if f_hi <= TEMPERATURE_TOLERANCE * e:
+            return hi
+        T = (lo * f_hi - hi * f_lo) / (f_hi - f_lo)
+        f = energy_per_atom(n, T, p) - e
+        if abs(f) <= TEMPERATURE_TOLERANCE * e:
+            return T
+        if f > 0.0:
+            hi, f_hi = T, f
+            if side == 1:
+                f_lo *= 0.5
+            side = 1
         else:
-            lo = mid
-    return 0.5 * (lo + hi)
+            lo, f_lo = T, f
+            if side == -1:
+                f_hi *= 0.5
+            side = -1
+    return T
 
 
 @njit(cache=True)

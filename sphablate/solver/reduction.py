@@ -27,6 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..physics.optics import lowest_reflectivity
+from ..physics.roughness import profile_double_reflection_fraction, rough_reflectivity
 
 DEPTH_REACH = 6.0  # erfc(3) = 2e-5: the sink's influence on the surface is far below that
 LATERAL_REACH = 3.0  # the axis sees the sides' cooling at the erfc(1.5) = 3 % level at most
@@ -54,13 +55,16 @@ def max_diffusivity(material):
 
 
 def max_recession(scene, material, solid_reflectivity):
-    """Upper bound [m] of the surface recession: all absorbed energy (peak fluence, every pulse) spent removing
-    material."""
+    """Upper bound [m] of the surface recession: all absorbed energy (peak fluence, every pulse, the lowest
+    reflectivity of the surface, roughness included) spent removing material."""
     d = scene.data
     wavelength = d["laser"]["wavelength_nm"] * 1e-9
     T = np.linspace(300.0, material.critical_temperature, 2000)
     fresnel = d["physics"]["fresnel_reflectivity"]
-    R_min = lowest_reflectivity(T, wavelength, solid_reflectivity, fresnel, material.params)
+    # the roughness's effective R is increasing in R: the lowest R gives the lowest effective R
+    R_min = rough_reflectivity(lowest_reflectivity(T, wavelength, solid_reflectivity, fresnel, material.params),
+                               profile_double_reflection_fraction(d["physics"]["surface_roughness_um"],
+                                                                  d["physics"]["roughness_spacing_um"]))
     absorbed = (1.0 - R_min) * scene.peak_fluence_J_m2 * d["laser"]["pulses"]
     costs = []
     if d["physics"]["phase_explosion"]:

@@ -15,6 +15,9 @@ synthetic cubes in ``tests/test_ablation.py``:
   above ~1 GW/cm2 (claim C6);
 - :func:`linear_fit` / :func:`check_c7` -- is the 0.5 ns depth linear in intensity (claim C7);
 - :func:`claims` -- all three with their settings (:data:`DEFAULT_CLAIMS`).
+- :func:`omission_effects` -- what the paper's two named omissions (shielding, roughness) do at
+  each dataset's lowest and highest fluence, and whether that is the direction of its
+  disagreement with experiment (C9).
 
 The claims are those of docs/physics_notes.md Sec. 3 (Zhong et al. 2024, Sec. 4-5). Each test returns
 a :class:`ClaimResult` whose ``statement`` is written from the computed numbers, and whose
@@ -50,7 +53,7 @@ __all__ = [
     "ablation_fluences", "make_ablation_plan",
     "DEFAULT_CLAIMS", "ClaimResult", "claims", "depth_changes", "intensity_GW_cm2", "linear_fit",
     "mechanism_table", "onset", "onset_table", "overall_ranking", "sensitivity", "shared_with",
-    "check_c5", "check_c6", "check_c7",
+    "check_c5", "check_c6", "check_c7", "OMISSIONS", "omission_effects",
 ]
 
 # --------------------------------------------------------------------------
@@ -760,3 +763,48 @@ def claims(depths: xr.Dataset, settings: dict | None = None) -> dict:
                       c6["tolerance"]),
         "C7": check_c7(depths, c7["dataset"], c7["variant"], c7["fluence_range_J_cm2"], c7["min_r2"]),
     }
+
+
+# --------------------------------------------------------------------------
+# the paper's omissions against C9
+# --------------------------------------------------------------------------
+
+#: variant -> (the dataset and end of its fluence range where C9 says the paper's depths disagree with
+#: experiment, the sign of the change that would reduce that disagreement, what C9 says): Zhong et al.
+#: 2024, Sec. 4, blame shielding for the over-prediction at high fluence on Fig. 7 (515 nm, 10 ns) and
+#: roughness for the under-prediction at low fluence on Fig. 10 (1064 nm, 35 ns)
+OMISSIONS = {
+    "plume_shielding": ("lutey2013_515nm_10ns_single", "highest", -1, "over-predicted at high fluence (Fig. 7)"),
+    "rough_surface": ("colina2011_1064nm_35ns", "lowest", +1, "under-predicted at low fluence (Fig. 10)"),
+}
+
+
+def omission_effects(depths: xr.Dataset, omissions: dict | None = None, reference: str = "full") -> pd.DataFrame:
+    """The depth change of each omission's variant (:data:`OMISSIONS`) at every dataset's lowest and highest
+    simulated fluence, and whether it goes the way C9 asks.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per (variant, dataset) simulated: ``lowest_fluence_J_cm2``, ``lowest_change_um``,
+        ``lowest_change_percent``, the same for ``highest``, and ``c9``: on the dataset C9 names,
+        ``toward`` (the change at the end it names has the sign that reduces the disagreement),
+        ``away`` or ``none`` (no change); elsewhere ``no statement``. Measured depths are not used:
+        whether the size of the change matches the disagreement needs them.
+    """
+    changes = depth_changes(depths, reference)
+    rows = []
+    for variant, (c9_dataset, end, sign, _) in (omissions or OMISSIONS).items():
+        for dataset, group in changes[changes["variant"] == variant].groupby("dataset", sort=False):
+            ends = {"lowest": group.loc[group["fluence_J_cm2"].idxmin()],
+                    "highest": group.loc[group["fluence_J_cm2"].idxmax()]}
+            verdict = "no statement"
+            if dataset == c9_dataset:
+                change = ends[end]["change_um"]
+                verdict = "none" if change == 0 else ("toward" if np.sign(change) == sign else "away")
+            row = {"variant": variant, "dataset": dataset}
+            for name, at in ends.items():
+                row |= {f"{name}_fluence_J_cm2": at["fluence_J_cm2"], f"{name}_change_um": at["change_um"],
+                        f"{name}_change_percent": at["change_percent"]}
+            rows.append(row | {"c9": verdict})
+    return pd.DataFrame(rows)

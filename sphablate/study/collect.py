@@ -7,6 +7,7 @@ the runs' scalars, so it can be tested without run files.
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Any
 
@@ -29,6 +30,11 @@ COLLECTED = {
     "depth_evaporation": ("depth_evaporation", 1e6, "um", "part of the depth removed by evaporation"),
     "peak_surface_temperature": ("peak_surface_temperature", 1.0, "K", "highest surface temperature on the beam axis"),
     "energy_balance_error": ("energy_balance_error", 1.0, "1", "relative error of the run's energy audit"),
+    # runs with physics.plume_shielding only (NaN in the others, and where shielding never began)
+    "shielding_onset_time": ("shielding_onset_time", 1e9, "ns", "time the plume's transmission on the beam axis "
+                             "first falls below 0.99"),
+    "shielding_onset_intensity": ("shielding_onset_intensity", 1.0, "W m-2", "incident intensity when the "
+                                  "plume's transmission on the beam axis first falls below 0.99"),
 }
 
 
@@ -44,7 +50,7 @@ RUN_VALUES = (*COLLECTED, *RUN_ATTRIBUTES)
 def _run_value(ds: xr.Dataset, name: str) -> float:
     if name in RUN_ATTRIBUTES:
         return float(ds.attrs[name])
-    return float(ds[name].values)
+    return float(ds[name].values) if name in ds else math.nan
 
 
 def read_runs(plan: Plan, run_files: dict[tuple, str | Path]) -> dict[tuple, dict[str, float]]:
@@ -84,8 +90,9 @@ def depth_cube(plan: Plan, run_values: dict[tuple, dict[str, float]]) -> xr.Data
     xarray.Dataset
         ``ablation_depth``, ``depth_phase_explosion``, ``depth_evaporation`` [um],
         ``peak_surface_temperature`` [K], ``wall_time_s`` [s], ``n_steps``,
-        ``energy_balance_error`` and ``depth_limited_by_box`` on (dataset, variant, fluence) --
-        NaN where a combination was not simulated; ``run`` (the run file, relative path);
+        ``energy_balance_error`` and ``depth_limited_by_box`` on (dataset, variant, fluence),
+        ``shielding_onset_time`` [ns] and ``shielding_onset_intensity`` [W m-2] (runs with plume
+        shielding) -- NaN where a combination was not simulated; ``run`` (the run file, relative path);
         the measured points ``measured_fluence`` [J/cm2], ``measured_run_fluence`` (the
         fluence of the run each is compared with, :func:`simulated_fluence`), ``measured_depth``
         and ``measured_depth_err`` [um] on (dataset, point) -- NaN padded -- with
@@ -102,7 +109,7 @@ def depth_cube(plan: Plan, run_values: dict[tuple, dict[str, float]]) -> xr.Data
         i, j = datasets.index(entry["dataset"]), variants.index(entry["variant"])
         k = fluences.index(entry["fluence"])
         for name in RUN_VALUES:
-            values[name][i, j, k] = run_values[key][name]
+            values[name][i, j, k] = run_values[key].get(name, math.nan)
         run_label[i, j, k] = plan.runs[key].path(f"results/{plan.study}")
     dims = ("dataset", "variant", "fluence")
     data = {}

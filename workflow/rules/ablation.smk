@@ -11,6 +11,7 @@ ABLATION_TABLES = [
     "sensitivity_overall.csv",
     "mechanisms.csv",
     "onsets.csv",
+    "omissions.csv",
     "claims.json",
 ]
 
