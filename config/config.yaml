@@ -126,7 +126,7 @@ ablation:
     optics_above_onset: [optics_dielectric_transition, optics_drude_continued, optics_frozen]
     near_critical_resistivity: [full, resistivity_C1]
     plume_expansion: [plume_shielding, plume_fast_expansion]
-    roughness_facet_slope: [full, rough_surface_40deg, rough_surface]
+    roughness_facet_slope: [rough_surface_40deg, rough_surface]
 
 # Craters of a round spot (snakemake --cores 2 crater; docs/solver.md, "Round spots"): each dataset's
 # fluences as the peak fluences of a Gaussian spot. The cards do not state the experiments' spots, so

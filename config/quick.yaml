@@ -92,7 +92,7 @@ ablation:
     optics_above_onset: [optics_dielectric_transition, optics_drude_continued, optics_frozen]
     near_critical_resistivity: [full, resistivity_C1]
     plume_expansion: [plume_shielding, plume_fast_expansion]
-    roughness_facet_slope: [full, rough_surface_40deg, rough_surface]
+    roughness_facet_slope: [rough_surface_40deg, rough_surface]
 
 # Speed/accuracy at the quick resolution (CI): 1D columns 6 um deep, spacings 0.4/0.2/0.1 um,
 # two lasers, 32 runs of < 1 s each (solver). Every key is restated (merged over config/config.yaml).

@@ -592,6 +592,15 @@ def _check_beam(data: dict) -> list[str]:
     return []
 
 
+def _check_plume(data: dict) -> list[str]:
+    pulses = data["laser"]["pulses"]
+    if data["physics"]["plume_shielding"] and pulses > 1:
+        return [_error("physics.plume_shielding", True, f"models the plume of one pulse; with laser.pulses = "
+                       f"{pulses} every earlier pulse's plume would stay in the beam for ever (a planar plume does "
+                       "not leave): use one pulse")]
+    return []
+
+
 def _check_roughness(data: dict) -> list[str]:
     from sphablate.physics.roughness import MAX_FACET_SLOPE_DEG, facet_slope_deg
 
@@ -615,6 +624,7 @@ _CROSS_CHECKS = (
     (("laser.spatial_profile", "laser.spot_radius_um", "laser.pulse_energy_uJ", "laser.pulses",
       "laser.repetition_rate_kHz", "laser.pulse_duration_ns", "domain.dimension"), _check_beam),
     (("physics.surface_roughness_um", "physics.roughness_spacing_um"), _check_roughness),
+    (("physics.plume_shielding", "laser.pulses"), _check_plume),
 )
 
 
@@ -780,6 +790,13 @@ class Scene:
                 notes.append(f"{name} = {value:g} {unit} is outside {low:g}-{high:g} {unit}, the range over which "
                              "Zhong et al. (2024) validated the model against experiment: the result is an "
                              "extrapolation")
+        ra, rsm = self.get("physics.surface_roughness_um"), self.get("physics.roughness_spacing_um")
+        spacing = 8 * ra if rsm is None else rsm
+        wavelength_um = self.get("laser.wavelength_nm") * 1e-3
+        if ra > 0 and spacing < 2 * wavelength_um:
+            notes.append(f"the roughness profile's spacing RSm = {spacing:g} um is below twice the wavelength "
+                         f"({wavelength_um:g} um): the V-groove model of physics.surface_roughness_um is geometric "
+                         "optics, for asperities larger than the wavelength; the absorption it gives is not reliable")
         return notes
 
     # derived quantities --------------------------------------------------

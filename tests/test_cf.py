@@ -45,6 +45,15 @@ def _crater_train_file(path):
     write_netcdf_atomic(simulate(scene), path)
 
 
+def _shielded_rough_file(path):
+    """A run with plume shielding (its transmission, vapour variables and onset) on a rough target."""
+    from sphablate.solver import simulate
+
+    scene = Scene.from_dict({"laser": {"fluence_J_cm2": 30}, "domain": {"dimension": 1, "size_um": [6.0]},
+                             "physics": {"plume_shielding": True, "surface_roughness_um": 0.7}})
+    write_netcdf_atomic(simulate(scene), path)
+
+
 def _depths_file(path):
     plan = make_plan(yaml.safe_load((REPO / "config" / "quick.yaml").read_text()), REPO)
     # made-up scalars: this test is about the file format, not the numbers
@@ -62,7 +71,8 @@ def _property_file(path):
     write_netcdf_atomic(property_table(materials.load("aluminium")), path)
 
 
-KINDS = {"run": _run_file, "crater_train": _crater_train_file, "depths": _depths_file, "optics": _optics_file,
+KINDS = {"run": _run_file, "crater_train": _crater_train_file, "shielded_rough_run": _shielded_rough_file,
+         "depths": _depths_file, "optics": _optics_file,
          "properties": _property_file}
 
 

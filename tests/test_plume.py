@@ -9,24 +9,26 @@ import pytest
 from sphablate import materials
 from sphablate.physics import plume
 from sphablate.physics.constants import BOLTZMANN, ELECTRON_MASS
+from sphablate.scene import SceneError
 from sphablate.solver import simulate
 
 P = materials.load("aluminium").params
 
 
 def test_free_free_coefficient_is_rybicki_lightman_by_hand():
-    """alpha_ff = 3.692e8 T^-1/2 n_e n_i nu^-3 (1 - exp(-h nu / kT)) cm^-1 (cgs, Eq. 5.18b) at 11600 K,
-    n_e = n_i = 1.5e19 cm^-3, 1064 nm: 34.5 cm^-1 x (1 - e^-1.165), checked in cgs by hand."""
+    """alpha_ff = 3.692e8 T^-1/2 n_e n_i nu^-3 (1 - exp(-h nu / kT)) cm^-1 (cgs, Eq. 5.18b): 34.5 cm^-1 before the
+    stimulated-emission factor at 11600 K, n_e = n_i = 1.5e19 cm^-3, 1064 nm; the kernel's electron-ion term at the
+    same electron density (its Saha fraction x of a vapour of n = 1.5e25 m^-3 / x) equals it."""
     T, n_e_cgs, nu = 11600.0, 1.5e19, 2.99792458e10 / 1064e-7
     stimulated = 1.0 - math.exp(-6.62607015e-27 * nu / (1.380649e-16 * T))
     by_hand_per_cm = 3.692e8 * n_e_cgs**2 / (math.sqrt(T) * nu**3) * stimulated
     assert by_hand_per_cm == pytest.approx(34.5 * stimulated, rel=2e-3)
-    # the kernel with the e-n term off, at the Saha fraction x of a vapour of 1.5e25 m^-3 (n_e = x n)
     p = P._replace(electron_neutral_cross_section=0.0)
-    n = 1.5e25 / plume.saha_ionisation_fraction(1.5e25, T, p)
-    x = plume.saha_ionisation_fraction(n, T, p)
-    alpha = plume.inverse_bremsstrahlung_coefficient(n, T, 1064e-9, p)
-    assert alpha == pytest.approx(by_hand_per_cm * 100 * (x * n / 1.5e25) ** 2, rel=1e-6)
+    n = 1.5e25
+    for _ in range(60):  # fixed point: the total density whose Saha electrons are 1.5e25 m^-3
+        n = 1.5e25 / plume.saha_ionisation_fraction(n, T, p)
+    assert plume.saha_ionisation_fraction(n, T, p) * n == pytest.approx(1.5e25, rel=1e-12)
+    assert plume.inverse_bremsstrahlung_coefficient(n, T, 1064e-9, p) == pytest.approx(by_hand_per_cm * 100, rel=1e-6)
 
 
 def test_fixed_vapour_column_transmits_the_textbook_beer_lambert_value():
@@ -116,6 +118,14 @@ def test_shielding_audit_closes_and_lowers_the_depth(make_scene):
     Tr = on["plume_transmission"]
     assert float(Tr.sel(time=onset)) < 0.99 and np.all(Tr.where(Tr["time"] < onset, drop=True).values >= 0.99)
     assert on["shielding_onset_intensity"].attrs["units"] == "W m-2"
+    assert float(on["plume_temperature"][-1]) > 0 and on["plume_temperature"].attrs["units"] == "K"
+    share = on["plume_vapour_share"].values
+    assert np.all((share >= 0) & (share <= 1)) and share.max() > 0
     # without shielding the same split holds with no plume term
     assert float(off["reflected_energy"]) + float(off["absorbed_energy"]) == pytest.approx(
         float(off["incident_energy"]), rel=1e-12)
+
+
+def test_a_pulse_train_with_shielding_is_refused(make_scene):
+    with pytest.raises(SceneError, match=r"physics\.plume_shielding = true: models the plume of one pulse"):
+        make_scene(laser={"pulses": 2, "repetition_rate_kHz": 1000}, physics={"plume_shielding": True})

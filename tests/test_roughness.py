@@ -66,3 +66,10 @@ def test_shallow_roughness_changes_nothing_and_steep_raises_the_depth(make_scene
 def test_bad_roughness_is_refused_naming_the_field(make_scene, physics, field):
     with pytest.raises(SceneError, match=field.replace(".", r"\.")):
         _scene(make_scene, **physics)
+
+
+def test_roughness_finer_than_the_wavelength_is_warned(make_scene):
+    """Geometric optics needs asperities larger than the wavelength: RSm < 2 lambda is flagged."""
+    fine = _scene(make_scene, surface_roughness_um=0.1)  # RSm = 8 Ra = 0.8 um < 2 x 1.064 um
+    assert any("geometric optics" in note for note in fine.scope_warnings())
+    assert not any("geometric optics" in note for note in _scene(make_scene, surface_roughness_um=0.7).scope_warnings())

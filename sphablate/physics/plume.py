@@ -25,12 +25,10 @@ import math
 
 from numba import njit
 
-from .constants import BOLTZMANN, ELECTRON_MASS, ELEMENTARY_CHARGE, PLANCK_REDUCED_EV_S, SPEED_OF_LIGHT
+from .constants import BOLTZMANN, ELECTRON_MASS, PLANCK, SPEED_OF_LIGHT
 
 #: ratio of specific heats of the monatomic vapour [1]
 ADIABATIC_INDEX = 5.0 / 3.0
-#: Planck constant [J s]
-PLANCK = 2.0 * math.pi * PLANCK_REDUCED_EV_S * ELEMENTARY_CHARGE
 #: free-free absorption constant of Rybicki & Lightman, Radiative Processes in Astrophysics (Wiley 1979)
 #: Eq. 5.18b, 3.692e8 in cgs (cm^-1 with n in cm^-3), in SI: alpha [1/m] = C T^-1/2 Z^2 n_e n_i nu^-3 g_ff
 FREE_FREE_SI = 3.692e8 * 1e2 * 1e-12
@@ -111,7 +109,8 @@ def inverse_bremsstrahlung_coefficient(n, T, wavelength, p):
 
     electron-ion free-free absorption (Rybicki & Lightman 1979, Eq. 5.18b, Z = 1, Gaunt factor 1,
     n_e = n_i = x n) and electron-neutral absorption with the material's cross-section Q [m^5]
-    (n_0 = (1 - x) n), as in Marla, Bhandarkar & Joshi (2014), the paper's ref. [8].
+    (n_0 = (1 - x) n), as in Marla, Bhandarkar & Joshi (2014), the paper's ref. [8]. A Gaunt factor of 1
+    underestimates the free-free term where h nu < k T (by up to ~2x).
     """
     if n <= 0.0 or T <= 0.0:
         return 0.0
@@ -137,8 +136,10 @@ def droplet_mass_absorption(index, density, wavelength):
 
         kappa = (6 pi / (lambda rho)) Im[(eps - 1) / (eps + 2)],  eps = m^2,
 
-    independent of the droplet size. ``index`` is the liquid's complex refractive index, ``density``
-    [kg/m^3], ``wavelength`` [m].
+    independent of the droplet size while the droplets are small against lambda / (2 pi |m|) (tens of nm).
+    Near the Froehlich resonance, eps -> -2, it is large: the liquid at 0.91 T_c gives 4.0e4 m^2/kg at 515 nm
+    against 3.1e3 at 1064 nm on ``aluminium``. ``index`` is the liquid's complex refractive index,
+    ``density`` [kg/m^3], ``wavelength`` [m].
     """
     eps = index**2
     return 6.0 * math.pi / (wavelength * density) * ((eps - 1.0) / (eps + 2.0)).imag

@@ -5,7 +5,8 @@ depth_phase_explosion (by mass), depth_evaporation, depth_phase_explosion_layers
 (whole ejected layers), peak_surface_temperature,
 absorbed_energy, energy_balance_error. On ``time``: depth, surface_temperature,
 reflectivity, intensity; temperature_probe on (time, probe_depth). With plume shielding:
-plume_transmission on ``time``, shielding_onset_time and shielding_onset_intensity. On
+plume_transmission, plume_temperature and plume_vapour_share on ``time``, shielding_onset_time and
+shielding_onset_intensity. On
 (snapshot_time, particle) when snapshots were asked for: x, y, z, temperature,
 state, mass_fraction. Attributes: the full scene (YAML), package version, git
 commit, lattice and run statistics.
@@ -60,8 +61,9 @@ SHIELDING_ONSET_TRANSMISSION = 0.99
 
 
 def shielding_variables(hist_t, history):
-    """The axis plume's transmission on ``time`` and when shielding begins: the first history time its
-    transmission is below SHIELDING_ONSET_TRANSMISSION, and the incident intensity then (NaN if never)."""
+    """The axis plume's transmission, vapour temperature and vapour share on ``time``, and when shielding begins:
+    the first history time its transmission is below SHIELDING_ONSET_TRANSMISSION, and the incident intensity
+    then (NaN if never)."""
     Tr = np.asarray(history["plume_transmission"])
     below = np.flatnonzero(Tr < SHIELDING_ONSET_TRANSMISSION)
     first = below[0] if below.size else None
@@ -71,6 +73,10 @@ def shielding_variables(hist_t, history):
     return {
         "plume_transmission": _var(("time",), Tr, "1", "transmission of the plume above the surface on the beam "
                                    "axis, exp(-tau) of its vapour and droplets"),
+        "plume_temperature": _var(("time",), history["plume_temperature"], "K", "temperature of the vapour above "
+                                  "the surface on the beam axis (0 while there is none)"),
+        "plume_vapour_share": _var(("time",), history["plume_vapour_share"], "1", "the vapour's part of the "
+                                   "optical depth of the plume on the beam axis, tau_v / tau (the rest: droplets)"),
         "shielding_onset_time": _var((), onset_t, "s", f"time shielding begins: {begun} (NaN: never)"),
         "shielding_onset_intensity": _var((), onset_I, "W m-2", f"incident intensity when shielding begins: "
                                           f"{begun} (NaN: never)"),

@@ -66,11 +66,14 @@ class Run:
         solid_R = las["solid_reflectivity"]
         self.solid_reflectivity = float(mat.solid_reflectivity(self.wavelength) if solid_R is None else solid_R)
         self.reduction = reduction.plan(scene, mat, self.solid_reflectivity)
-        T_pe = mat.phase_explosion_temperature
         #: [m^2/kg] absorption per mass of the ejected droplets, liquid at the phase-explosion temperature
-        n_R, n_I = mat.refractive_index(T_pe, self.wavelength)
-        self.droplet_absorption = plume.droplet_mass_absorption(complex(n_R, n_I), float(mat.density(T_pe)),
-                                                                self.wavelength)
+        #: (with plume shielding; 0 without)
+        self.droplet_absorption = 0.0
+        if phy["plume_shielding"]:
+            T_pe = mat.phase_explosion_temperature
+            n_R, n_I = mat.refractive_index(T_pe, self.wavelength)
+            self.droplet_absorption = plume.droplet_mass_absorption(complex(n_R, n_I), float(mat.density(T_pe)),
+                                                                    self.wavelength)
         red = self.reduction
         counts = [round(side / dom["spacing_um"]) for side in red.size_um]
         full_shape = tuple(counts) if red.dimension == 3 else (counts[0] if red.dimension == 2 else 1, 1, counts[-1])
@@ -218,13 +221,16 @@ class Run:
     def record(self, probe_layers):
         """One history point now: time [s], mean axis depth [m], axis surface temperature [K] and
         reflectivity, incident intensity [W/m2], temperatures [K] at the ``probe_layers``, the axis plume's
-        transmission [1] (1 without plume shielding)."""
+        transmission [1] (1 without plume shielding), vapour temperature [K] and the vapour's share of its optical
+        depth [1]."""
         cfg = self.cfg
         Ts, R = self.axis_surface()
         return (self.time, float(self.column_depths()[0].mean()), Ts, R,
                 train_intensity(self.time, cfg.fluence, cfg.duration, cfg.pulses, cfg.period),
                 diagnostics.probe_temperatures(self.lattice.axis_columns, probe_layers, cfg.nz, self.fields.T),
-                float(self.columns.transmission[self._axis_entries].mean()))
+                *(float(x[self._axis_entries].mean()) for x in (self.columns.transmission,
+                                                                self.columns.plume_temperature,
+                                                                self.columns.vapour_share)))
 
     def enthalpy_inventory(self):
         """sum m_i h_i over particles still in the target [J per unit lateral measure]."""
@@ -339,7 +345,8 @@ def simulate(scene, progress=None, check_memory=True):
     _, snap_t, stops = output_schedule(end, scene.history_interval_s,
                                        [t * 1e-9 for t in scene.get("output.snapshot_times_ns")], marks)
     exact = [t for t, is_history, is_snapshot in stops if is_snapshot or t == end or t in marks]
-    names = ("time", "depth", "surface_temperature", "reflectivity", "intensity", "probe", "plume_transmission")
+    names = ("time", "depth", "surface_temperature", "reflectivity", "intensity", "probe", "plume_transmission",
+             "plume_temperature", "plume_vapour_share")
     history = {name: [] for name in names}
     probe_layers = run.probe_layers(probes)
     snapshots = []
