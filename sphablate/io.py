@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import contextlib
 import errno
+import glob
 import os
 import secrets
 import signal
@@ -138,7 +139,10 @@ def _replace_atomically(path: str | os.PathLike, write) -> None:
     ``path`` is either complete or untouched: on any exception, KeyboardInterrupt
     included, the temporary file is removed and the exception re-raised; SIGINT and
     SIGTERM arriving during the write are delivered after the temporary file is
-    removed, before the rename. Missing parent directories are created.
+    removed, before the rename. Missing parent directories are created. A process killed
+    outright (SIGKILL) cannot remove its temporary file: the next complete write of the same
+    ``path`` removes such leftovers (``<name>.<8 hex>.part``; one writer per path is assumed,
+    as the workflow guarantees).
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -150,6 +154,8 @@ def _replace_atomically(path: str | os.PathLike, write) -> None:
     except BaseException:
         part.unlink(missing_ok=True)
         raise
+    for stale in path.parent.glob(f"{glob.escape(path.name)}.????????.part"):
+        stale.unlink(missing_ok=True)
 
 
 def check_writable(path: str | os.PathLike) -> None:

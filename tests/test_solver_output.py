@@ -130,3 +130,15 @@ def test_recorded_depths_and_probes_follow_their_definitions():
     probe_layers = np.array([0, 4, 11], dtype=np.int64)
     expected = T.reshape(n_cols, nz)[cols][:, probe_layers].mean(axis=0)
     assert np.allclose(diagnostics.probe_temperatures(cols, probe_layers, nz, T), expected, rtol=1e-14, atol=0)
+
+
+def test_a_complete_write_removes_what_a_killed_write_left(tmp_path):
+    """A SIGKILLed writer leaves its <name>.<hex>.part; the next complete write of that file removes it,
+    and leaves other files' temporaries alone."""
+    path = tmp_path / "out.nc"
+    stale = tmp_path / "out.nc.0123abcd.part"
+    other = tmp_path / "other.nc.0123abcd.part"
+    stale.write_bytes(b"half a file")
+    other.write_bytes(b"another writer")
+    write_netcdf_atomic(xr.Dataset({"x": ("t", np.arange(3.0))}), path)
+    assert path.exists() and not stale.exists() and other.exists()
