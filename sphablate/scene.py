@@ -605,9 +605,10 @@ def _check_roughness(data: dict) -> list[str]:
     from sphablate.physics.roughness import MAX_FACET_SLOPE_DEG, facet_slope_deg
 
     ra, rsm = data["physics"]["surface_roughness_um"], data["physics"]["roughness_spacing_um"]
-    if ra > 0 and rsm is not None and facet_slope_deg(ra, rsm) > MAX_FACET_SLOPE_DEG + 1e-9:
+    slope = facet_slope_deg(ra, rsm) if ra > 0 and rsm is not None else 0.0
+    if slope > MAX_FACET_SLOPE_DEG + 1e-9:
         return [_error("physics.roughness_spacing_um", rsm, f"must be >= 8 x physics.surface_roughness_um = "
-                       f"{8 * ra:g} um: the facets would be steeper ({facet_slope_deg(ra, rsm):.1f} degrees) than "
+                       f"{8 * ra:g} um: the facets would be steeper ({slope:.1f} degrees) than "
                        "the 45 degrees the V-groove model holds for")]
     return []
 
@@ -790,8 +791,10 @@ class Scene:
                 notes.append(f"{name} = {value:g} {unit} is outside {low:g}-{high:g} {unit}, the range over which "
                              "Zhong et al. (2024) validated the model against experiment: the result is an "
                              "extrapolation")
-        ra, rsm = self.get("physics.surface_roughness_um"), self.get("physics.roughness_spacing_um")
-        spacing = 8 * ra if rsm is None else rsm
+        from sphablate.physics.roughness import profile_spacing_um
+
+        ra = self.get("physics.surface_roughness_um")
+        spacing = profile_spacing_um(ra, self.get("physics.roughness_spacing_um"))
         wavelength_um = self.get("laser.wavelength_nm") * 1e-3
         if ra > 0 and spacing < 2 * wavelength_um:
             notes.append(f"the roughness profile's spacing RSm = {spacing:g} um is below twice the wavelength "
@@ -811,6 +814,15 @@ class Scene:
         """Interval of recorded histories (s): ``output.history_interval_ns``, else end time / 500."""
         interval_ns = self._data["output"]["history_interval_ns"]
         return self.end_time_s / 500 if interval_ns is None else interval_ns * 1e-9
+
+    @property
+    def double_reflection_fraction(self) -> float:
+        """Fraction [1] of the light reflected twice by the target's roughness (0 on a smooth target;
+        :func:`sphablate.physics.roughness.profile_double_reflection_fraction`)."""
+        from sphablate.physics.roughness import profile_double_reflection_fraction
+
+        return profile_double_reflection_fraction(self.get("physics.surface_roughness_um"),
+                                                  self.get("physics.roughness_spacing_um"))
 
     @property
     def peak_fluence_J_m2(self) -> float:

@@ -33,7 +33,7 @@ from numba import njit
 from sphablate.physics.laser import fluence_between
 from sphablate.physics.losses import heat_loss_flux
 from sphablate.physics.optics import absorption_coefficient, reflectivity
-from sphablate.physics.roughness import profile_double_reflection_fraction, rough_reflectivity
+from sphablate.physics.roughness import rough_reflectivity
 from sphablate.physics.thermo import conductivity, density, effective_heat_capacity, temperature
 
 __all__ = ["geometric_grid", "solve_column"]
@@ -191,8 +191,7 @@ def solve_column(scene, widths=None, deposition: str = "surface", samples: int =
     peak = np.array([material.parameters["ambient_temperature_K"]])
     absorbed, lost, sunk = _march(h, widths, material.params, rho0, end, las["fluence_J_cm2"] * 1e4,
                                   las["pulse_duration_ns"] * 1e-9, wavelength, solid_R, phy["fresnel_reflectivity"],
-                                  profile_double_reflection_fraction(phy["surface_roughness_um"],
-                                                                     phy["roughness_spacing_um"]),
+                                  scene.double_reflection_fraction,
                                   phy["heat_loss"], deposition == "beer_lambert",
                                   phy["density_in_conduction"] == "lattice", end / (samples - 1), table, peak)
     return {"time": table[:, 0], "surface_temperature": table[:, 1], "peak_surface_temperature": float(peak[0]),

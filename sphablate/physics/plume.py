@@ -123,9 +123,8 @@ def inverse_bremsstrahlung_coefficient(n, T, wavelength, p):
 
 
 @njit(cache=True)
-def sound_speed(n, T, p):
-    """Isentropic sound speed [m/s] of the partly ionised vapour, sqrt(gamma k T (1 + x) / m_a)."""
-    x = saha_ionisation_fraction(n, T, p)
+def sound_speed(T, x, p):
+    """Isentropic sound speed [m/s] of the vapour at T [K] with ionised fraction x, sqrt(gamma k T (1 + x) / m_a)."""
     return math.sqrt(ADIABATIC_INDEX * BOLTZMANN * T * (1.0 + x) / p.atomic_mass)
 
 
@@ -159,13 +158,13 @@ def expand_plume(atoms, energy, thickness, dt, p):
     if thickness > 0.0:
         n = atoms / thickness
         T = plume_temperature(energy / atoms, n, p)
-        c = sound_speed(n, T, p)
+        x = saha_ionisation_fraction(n, T, p)
     else:
-        n = 0.0
-        c = math.sqrt(ADIABATIC_INDEX * energy / (1.5 * atoms * p.atomic_mass))
-    grown = thickness + p.plume_mach_number * c * dt
+        T = energy / (1.5 * BOLTZMANN * atoms)
+        x = 0.0
+    grown = thickness + p.plume_mach_number * sound_speed(T, x, p) * dt
     if thickness > 0.0:
-        ionisation = atoms * saha_ionisation_fraction(n, T, p) * p.ionisation_energy
+        ionisation = atoms * x * p.ionisation_energy
         energy = ionisation + (energy - ionisation) * (thickness / grown) ** (2.0 / 3.0)
     return energy, grown, plume_temperature(energy / atoms, atoms / grown, p)
 

@@ -48,12 +48,17 @@ def double_reflection_fraction(slope_deg):
     return min(1.0, 4.0 * math.sin(math.radians(slope_deg)) ** 2 - 1.0)
 
 
+def profile_spacing_um(roughness_um, spacing_um):
+    """RSm [um] of the profile: ``spacing_um``, or for None 8 Ra (45-degree facets, the model's upper bound)."""
+    return 8.0 * roughness_um if spacing_um is None else spacing_um
+
+
 def profile_double_reflection_fraction(roughness_um, spacing_um):
-    """f_2 [1] of a profile of roughness Ra [um] and spacing RSm [um] (None: 8 Ra, 45-degree facets); 0 for Ra = 0."""
+    """f_2 [1] of a profile of roughness Ra [um] and spacing RSm [um] (None: :func:`profile_spacing_um`); 0 for
+    Ra = 0."""
     if roughness_um == 0:
         return 0.0
-    slope = MAX_FACET_SLOPE_DEG if spacing_um is None else facet_slope_deg(roughness_um, spacing_um)
-    return double_reflection_fraction(slope)
+    return double_reflection_fraction(facet_slope_deg(roughness_um, profile_spacing_um(roughness_um, spacing_um)))
 
 
 @njit(cache=True)

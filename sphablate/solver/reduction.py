@@ -27,7 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..physics.optics import lowest_reflectivity
-from ..physics.roughness import profile_double_reflection_fraction, rough_reflectivity
+from ..physics.roughness import rough_reflectivity
 
 DEPTH_REACH = 6.0  # erfc(3) = 2e-5: the sink's influence on the surface is far below that
 LATERAL_REACH = 3.0  # the axis sees the sides' cooling at the erfc(1.5) = 3 % level at most
@@ -63,8 +63,7 @@ def max_recession(scene, material, solid_reflectivity):
     fresnel = d["physics"]["fresnel_reflectivity"]
     # the roughness's effective R is increasing in R: the lowest R gives the lowest effective R
     R_min = rough_reflectivity(lowest_reflectivity(T, wavelength, solid_reflectivity, fresnel, material.params),
-                               profile_double_reflection_fraction(d["physics"]["surface_roughness_um"],
-                                                                  d["physics"]["roughness_spacing_um"]))
+                               scene.double_reflection_fraction)
     absorbed = (1.0 - R_min) * scene.peak_fluence_J_m2 * d["laser"]["pulses"]
     costs = []
     if d["physics"]["phase_explosion"]:

@@ -1,5 +1,6 @@
 """Drive one scene: build the lattice and material, step through the output times, collect results."""
 
+import functools
 import math
 import subprocess
 import time
@@ -11,7 +12,7 @@ import numpy as np
 
 from .. import __version__, materials
 from ..errors import SimulationError, SphablateWarning
-from ..physics import beam, plume, roughness
+from ..physics import beam, plume
 from ..physics.laser import train_intensity
 from . import crater, diagnostics, output, reduction, resources, state, sweep
 from .lattice import ACTIVE, EJECTED, Lattice
@@ -66,14 +67,14 @@ class Run:
         solid_R = las["solid_reflectivity"]
         self.solid_reflectivity = float(mat.solid_reflectivity(self.wavelength) if solid_R is None else solid_R)
         self.reduction = reduction.plan(scene, mat, self.solid_reflectivity)
-        #: [m^2/kg] absorption per mass of the ejected droplets, liquid at the phase-explosion temperature
-        #: (with plume shielding; 0 without)
-        self.droplet_absorption = 0.0
+        # [m^2/kg] absorption per mass of the ejected droplets, liquid at the phase-explosion temperature
+        # (with plume shielding; 0 without)
+        droplet_absorption = 0.0
         if phy["plume_shielding"]:
             T_pe = mat.phase_explosion_temperature
             n_R, n_I = mat.refractive_index(T_pe, self.wavelength)
-            self.droplet_absorption = plume.droplet_mass_absorption(complex(n_R, n_I), float(mat.density(T_pe)),
-                                                                    self.wavelength)
+            droplet_absorption = plume.droplet_mass_absorption(complex(n_R, n_I), float(mat.density(T_pe)),
+                                                               self.wavelength)
         red = self.reduction
         counts = [round(side / dom["spacing_um"]) for side in red.size_um]
         full_shape = tuple(counts) if red.dimension == 3 else (counts[0] if red.dimension == 2 else 1, 1, counts[-1])
@@ -101,9 +102,8 @@ class Run:
             spacing=lat.spacing, extrapolated_surface=num["surface_temperature"] == "extrapolated",
             pulses=las["pulses"], period=scene.pulse_period_s,
             max_dt_dark=num["max_time_step_between_pulses_s"] or num["max_time_step_s"],
-            plume_shielding=phy["plume_shielding"], droplet_absorption=self.droplet_absorption,
-            double_reflection_fraction=roughness.profile_double_reflection_fraction(
-                phy["surface_roughness_um"], phy["roughness_spacing_um"]),
+            plume_shielding=phy["plume_shielding"], droplet_absorption=droplet_absorption,
+            double_reflection_fraction=scene.double_reflection_fraction,
         )
         # with a d-dimensional measure the particle mass is per unit of the missing lateral extent
         self.cfg = self.cfg._replace(m0=rho0 * lat.particle_measure)
@@ -193,7 +193,7 @@ class Run:
         first_sink = nz - self.lattice.boundary_layers
         return bool(np.any(self.columns.top[self.columns.number] >= first_sink - self.lattice.reach))
 
-    @property
+    @functools.cached_property
     def _axis_entries(self):
         """Positions of the beam-axis columns among the irradiated columns (in the Columns arrays)."""
         return np.searchsorted(self.columns.number, self.lattice.axis_columns)

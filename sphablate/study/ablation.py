@@ -770,12 +770,12 @@ def claims(depths: xr.Dataset, settings: dict | None = None) -> dict:
 # --------------------------------------------------------------------------
 
 #: variant -> (the dataset and end of its fluence range where C9 says the paper's depths disagree with
-#: experiment, the sign of the change that would reduce that disagreement, what C9 says): Zhong et al.
-#: 2024, Sec. 4, blame shielding for the over-prediction at high fluence on Fig. 7 (515 nm, 10 ns) and
-#: roughness for the under-prediction at low fluence on Fig. 10 (1064 nm, 35 ns)
+#: experiment, the sign of the change that would reduce that disagreement): Zhong et al. 2024, Sec. 4,
+#: blame shielding for the over-prediction at high fluence on Fig. 7 (515 nm, 10 ns) and roughness for
+#: the under-prediction at low fluence on Fig. 10 (1064 nm, 35 ns)
 OMISSIONS = {
-    "plume_shielding": ("lutey2013_515nm_10ns_single", "highest", -1, "over-predicted at high fluence (Fig. 7)"),
-    "rough_surface": ("colina2011_1064nm_35ns", "lowest", +1, "under-predicted at low fluence (Fig. 10)"),
+    "plume_shielding": ("lutey2013_515nm_10ns_single", "highest", -1),
+    "rough_surface": ("colina2011_1064nm_35ns", "lowest", +1),
 }
 
 
@@ -794,7 +794,7 @@ def omission_effects(depths: xr.Dataset, omissions: dict | None = None, referenc
     """
     changes = depth_changes(depths, reference)
     rows = []
-    for variant, (c9_dataset, end, sign, _) in (omissions or OMISSIONS).items():
+    for variant, (c9_dataset, end, sign) in (omissions or OMISSIONS).items():
         for dataset, group in changes[changes["variant"] == variant].groupby("dataset", sort=False):
             ends = {"lowest": group.loc[group["fluence_J_cm2"].idxmin()],
                     "highest": group.loc[group["fluence_J_cm2"].idxmax()]}
