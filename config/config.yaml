@@ -14,24 +14,29 @@ datasets_dir: data/experimental
 numba_cache_dir: .numba_cache
 
 # Scene overrides for every run (see `sphablate scene --defaults`).
+# The step cap the speed/accuracy study recommends (docs/speed_accuracy.md): at 0.2 um, 5e-11 s
+# against the paper's 5e-12 s moves the four scenes' depths by 0.00-0.2 % and takes 1.5-6x fewer
+# steps (the 30 K and diffusion limits still bind where heating is fast); a scene's default stays
+# the paper's 5e-12 s.
 scene:
   material: aluminium
-
-# The paper's resolution: 3D, 4.8 x 4.8 x 10.4 um box at 0.2 um (29,952 particles).
-# dimension auto: the solver simulates the smallest equivalent model (a quarter box by mirror
-# symmetry, a 1D column where the cold sides cannot reach the axis, no untouched depth) and
-# records what it chose in each run's `reduction` attribute; numerics.reduce: false disables it.
-resolution:
-  domain:
-    dimension: auto
-    size_um: [4.8, 4.8, 10.4]
-    spacing_um: 0.2
-  # the step cap the speed/accuracy study recommends (docs/speed_accuracy.md): at 0.2 um, 5e-11 s
-  # against the paper's 5e-12 s moves the four scenes' depths by 0.00-0.2 % and takes 1.5-6x fewer
-  # steps (the 30 K and diffusion limits still bind where heating is fast); a scene's default stays
-  # the paper's 5e-12 s
   numerics:
     max_time_step_s: 5.0e-11
+
+# Every variant below is a prediction (sphablate predict, docs/solver.md "The prediction"): the
+# crater-centre depth for the card's beam -- a 1D column without side walls for a flat spot --
+# in a column deep enough for its sink to be irrelevant, refined from 0.2 um until the finest two
+# depths agree within 2 % (numerics.depth_tolerance) and the differences shrink; its
+# discretisation error is the last difference. Readings are scenes run as given: the paper's
+# literal box, its own curve on Figs 7-10 and its own rows in metrics.csv.
+readings:
+  paper_box:                 # the paper's 4.8 x 4.8 x 10.4 um box at 0.2 um with 300 K sides and bottom, its rule
+    domain:
+      dimension: 3
+      size_um: [4.8, 4.8, 10.4]
+      spacing_um: 0.2
+    numerics:
+      phase_explosion_front: particle
 
 # Fluences per dataset, evenly spaced over the card's fluence range; every fluence with a
 # measured point is added (so the metrics compare simulations at the measured fluences).
@@ -86,20 +91,12 @@ variants:
   resistivity_C1:            # sigma(T) near Tc: 301 uOhm cm at 0.8 Tc (calibrated to C1), not the line
     material_parameters: {liquid_resistivity_near_critical_Ohm_m: 3.012e-6}
 
-# The discretisation error of every depth on Figs 7-10 (docs/solver.md, Convergence): each run of
-# the listed variants again at each spacing, here in 1D columns as deep as the box (geometry:
-# column; the study's depth shifted by what the column's depth moves from 0.2 um to its
-# Richardson value, the error the GCI), or in the study's own domain (geometry: study).
-convergence:
-  spacings_um: [0.4, 0.2, 0.1, 0.05]
-  geometry: column
-  variants: [full]
-
+# Each dataset runs the full model's prediction and every reading unless its options list others.
 datasets:
   select: all
   options:
     colina2011_1064nm_35ns:
-      variants: [full, no_evaporation]
+      variants: [full, no_evaporation, paper_box]
 
 # Ablation study: `snakemake ablation_study` -> reports/<study>/ablation_study.html.
 # Not part of `snakemake` (all): every variant on every dataset below (777 runs, 13 min 52 s measured
@@ -110,7 +107,7 @@ ablation:
              Tc_6000, Tc_6700, Tc_7150, Tc_7500, ideal_reflectivity, practical_reflectivity,
              paper_vapour_pressure, handbook_vapour_pressure, optics_dielectric_transition,
              optics_drude_continued, optics_frozen, resistivity_C1, plume_shielding, rough_surface,
-             plume_fast_expansion, rough_surface_40deg]
+             plume_fast_expansion, rough_surface_40deg, paper_box]
   # the four lasers (Lutey's multi-pulse set shares the 515 nm single-pulse runs)
   datasets: [lutey2013_515nm_10ns_single, lutey2013_1064nm_0p5ns, colina2011_532nm_10ns,
              colina2011_1064nm_35ns]
@@ -147,9 +144,6 @@ uncertainty:
   band_samples: 128          # scrambled Sobol' points (scipy.stats.qmc) for the band; a power of 2
   sobol_base_samples: 32     # Saltelli N (SALib): N (D + 2) more runs for first-order and total indices
   seed: 20240601
-  # 1D columns as deep as the box at the study's spacing: the axis depth the speed/accuracy study
-  # reduces to a column where the sides cannot reach it (docs/uncertainty.md gives the check at 35 ns)
-  geometry: column
   fluence_points: 5          # per dataset, over its card's range; plus the measured fluences and:
   extra_fluences:            # the fluences of the claims C5 (12.9/17.4), C7 (5-20) and C8 (7.5)
     colina2011_1064nm_35ns: [12.9, 17.4]
@@ -218,7 +212,7 @@ stability:
   energy_tolerance: 1.0e-9
   sweeps:
     - name: short_pulse_0p5ns          # 0.5 ns at 20 J/cm2 and far beyond (100 J/cm2: ~430 GW/cm2)
-      scene: {laser: {wavelength_nm: 1064, pulse_duration_ns: 0.5}, domain: {dimension: 1, size_um: [12.0], spacing_um: 0.2}}
+      scene: {laser: {wavelength_nm: 1064, pulse_duration_ns: 0.5}, domain: {dimension: 1, size_um: [24.0], spacing_um: 0.2}}
       fluences_J_cm2: [1.0, 10.0, 20.0, 100.0]
     - name: long_pulse_35ns            # 35 ns up to 46.5 J/cm2
       scene: {laser: {wavelength_nm: 1064, pulse_duration_ns: 35}, domain: {dimension: 1, size_um: [12.0], spacing_um: 0.2}}

@@ -7,13 +7,8 @@ datasets_dir: data/experimental
 numba_cache_dir: .numba_cache
 scene:
   material: aluminium
-
-# 1D columns 6 um deep at 0.2 um: ~10 s per run.
-resolution:
-  domain:
-    dimension: 1
-    size_um: [6.0]
-    spacing_um: 0.2
+  numerics:
+    max_time_step_s: 5.0e-11
 
 fluence_points: 3
 include_measured_fluences: true
@@ -69,7 +64,7 @@ datasets:
   select: all
   options:
     colina2011_1064nm_35ns:
-      variants: [full, no_evaporation]
+      variants: [full, no_evaporation, paper_box]
 
 # Ablation study at the quick resolution (CI): 1D columns, 3 fluences, the two 1064 nm lasers.
 ablation:
@@ -78,7 +73,7 @@ ablation:
              Tc_6000, Tc_6700, Tc_7150, Tc_7500, ideal_reflectivity, practical_reflectivity,
              paper_vapour_pressure, handbook_vapour_pressure, optics_dielectric_transition,
              optics_drude_continued, optics_frozen, resistivity_C1, plume_shielding, rough_surface,
-             plume_fast_expansion, rough_surface_40deg]
+             plume_fast_expansion, rough_surface_40deg, paper_box]
   datasets: [lutey2013_1064nm_0p5ns, colina2011_1064nm_35ns]
   fluence_points: 3
   extra_fluences:
@@ -155,19 +150,12 @@ threads:
   3d: 2
 particles_per_thread: 12000
 
-# The discretisation error of every depth (config/config.yaml): the quick study's 1D runs at 0.4/0.2/0.1 um.
-convergence:
-  spacings_um: [0.4, 0.2, 0.1]
-  geometry: column
-  variants: [full]
-
 # Input uncertainty at the quick resolution (CI): the paper config's inputs (merged from
 # config/config.yaml) on 16 band samples and a Saltelli design of N = 4 (28 rows), 3 fluences.
 uncertainty:
   band_samples: 16
   sobol_base_samples: 4
   seed: 20240601
-  geometry: column
   fluence_points: 3
   extra_fluences:
     colina2011_1064nm_35ns: [12.9, 17.4]

@@ -2,6 +2,8 @@
 
     python scripts/regression_reference.py            # run, compare, print the differences (exit 1 if any)
     python scripts/regression_reference.py --update   # run, print old and new side by side, rewrite reference.csv
+    python scripts/regression_reference.py --set numerics.phase_explosion_front=particle
+                                                      # compare every scene with one key overridden
 
 tests/test_regression.py runs the same comparison. Regenerate the reference only on purpose (a
 change that is meant to move results), and quote the printed differences in the change's note.
@@ -26,8 +28,9 @@ TOLERANCES = {"ablation_depth_um": 1e-9, "depth_phase_explosion_um": 1e-9, "dept
 DEPTH_FLOOR_UM = 1e-12
 
 
-def run_cases(names=None):
-    """One row of summaries per scene (DataFrame indexed by name)."""
+def run_cases(names=None, updates=None):
+    """One row of summaries per scene (DataFrame indexed by name), each scene with ``updates`` (dotted keys)
+    applied."""
     from sphablate.scene import Scene
     from sphablate.solver import simulate
 
@@ -38,7 +41,7 @@ def run_cases(names=None):
             continue
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            ds = simulate(Scene.from_dict(overrides))
+            ds = simulate(Scene.from_dict(overrides).with_updates(updates or {}))
         rows[name] = {"ablation_depth_um": float(ds["ablation_depth"]) * 1e6,
                       "depth_phase_explosion_um": float(ds["depth_phase_explosion"]) * 1e6,
                       "depth_evaporation_um": float(ds["depth_evaporation"]) * 1e6,
@@ -67,8 +70,18 @@ def differences(new, old):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--update", action="store_true", help="rewrite tests/regression/reference.csv")
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                        help="override a scene key in every scene (value read as YAML; repeatable); not with --update")
     args = parser.parse_args()
-    new = run_cases()
+    if args.set and args.update:
+        parser.error("--set compares only: the reference holds the scenes as written")
+    updates = {}
+    for text in args.set:
+        key, sep, value = text.partition("=")
+        if not sep:
+            parser.error(f"--set {text!r}: expected KEY=VALUE")
+        updates[key] = yaml.safe_load(value)
+    new = run_cases(updates=updates)
     old = pd.read_csv(REFERENCE, index_col=0) if REFERENCE.exists() else pd.DataFrame(columns=new.columns)
     diff = differences(new, old)
     with pd.option_context("display.width", 200, "display.max_rows", None, "display.float_format", "{:.10g}".format):

@@ -174,6 +174,35 @@ def _cmd_run(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _cmd_predict(args: argparse.Namespace) -> int:
+    scene = _load_scene(args.scene, args.set)
+    if args.threads is not None:
+        _set_threads(args.threads)
+    import json
+
+    from sphablate import _cache
+    from sphablate.prediction import predict
+
+    if not _cache.solver_is_compiled():
+        print(f"sphablate: compiling the solver for this version of the sources (first run only, about "
+              f"{_cache.COMPILE_SECONDS} s on a 2-core machine; then cached in {_cache.configure_numba_cache()})",
+              file=sys.stderr, flush=True)
+    from sphablate.io import check_writable, write_netcdf_atomic
+
+    if args.output is not None:
+        check_writable(args.output)
+    result = predict(scene, log=lambda text: print(f"sphablate: {text}", file=sys.stderr, flush=True))
+    if args.output is not None:
+        write_netcdf_atomic(result.dataset, args.output)
+    if args.json:
+        print(json.dumps(result.to_dict(), indent=2))
+    else:
+        print(f"depth {result.depth_um:.4f} +/- {result.discretisation_error_um:.2g} um (discretisation), "
+              f"{'converged' if result.converged else 'NOT converged'} at {result.spacing_um:g} um in a "
+              f"{result.geometry} {result.column_depth_um:g} um deep")
+    return EXIT_OK
+
+
 # --------------------------------------------------------------------------
 # data: dataset cards and measured points
 # --------------------------------------------------------------------------
@@ -285,7 +314,8 @@ def build_parser() -> argparse.ArgumentParser:
         epilog="examples:\n"
                "  sphablate scene --defaults > scene.yaml\n"
                "  sphablate scene --check scene.yaml --set laser.fluence_J_cm2=12.9\n"
-               "  sphablate run scene.yaml -o results/run.nc --threads 4\n\n"
+               "  sphablate run scene.yaml -o results/run.nc --threads 4\n"
+               "  sphablate predict scene.yaml --json\n\n"
                "exit codes: 0 success, 1 simulation failed (NaN/Inf), 2 bad input, 130 interrupted, "
                "143 terminated",
         formatter_class=argparse.RawDescriptionHelpFormatter,
@@ -333,6 +363,32 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--ignore-memory-limit", action="store_true",
                      help="run even when the estimated memory exceeds this machine's (refused by default)")
     run.set_defaults(func=_cmd_run)
+
+    pred = commands.add_parser(
+        "predict", help="the model's converged crater-centre depth for a scene, with its discretisation error",
+        description="The prediction for the scene's laser, material and physics: the crater-centre depth "
+                    "(a flat spot: a 1D column, no cold side wall; a gaussian or top_hat spot: the crater "
+                    "model), in a column deep enough for its bottom sink to be irrelevant, refined from 0.2 um "
+                    "until the finest two depths agree within numerics.depth_tolerance and the differences "
+                    "shrink. The scene's domain is replaced; what was chosen and why goes to stderr, the "
+                    "result to stdout.",
+        epilog="examples:\n"
+               "  sphablate predict scene.yaml\n"
+               "  sphablate predict scene.yaml --set laser.fluence_J_cm2=20 --set laser.wavelength_nm=1064 "
+               "--set laser.pulse_duration_ns=0.5 --json\n"
+               "  sphablate predict scene.yaml -o prediction.nc",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    pred.add_argument("scene", metavar="SCENE.yaml", help="scene file (partial scenes are completed with the "
+                      "defaults; see `sphablate scene --defaults`)")
+    pred.add_argument("--set", action="append", default=[], type=_assignment, metavar="KEY=VALUE", help=_SET_HELP)
+    pred.add_argument("--json", action="store_true", help="print one JSON object (depth_um, "
+                      "discretisation_error_um, geometry, spacing_um, converged, ...) on stdout")
+    pred.add_argument("-o", "--output", type=Path, metavar="OUT.nc",
+                      help="also write the finest run with the refinement as a NetCDF file")
+    pred.add_argument("--threads", type=int, metavar="N",
+                      help="numba threads, 1 <= N <= NUMBA_NUM_THREADS (default: numba's)")
+    pred.set_defaults(func=_cmd_predict)
     _add_data_commands(commands)
     return parser
 

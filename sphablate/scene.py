@@ -326,6 +326,13 @@ SPEC: dict[str, Any] = {
             "surface particle's, its mean over a spacing: the paper) or extrapolated (linearly from the centres "
             "of the surface particle and the one below to its top face, at most T_c)",
             _Choice("particle", "extrapolated")),
+        "phase_explosion_front": Param(
+            "held", "the surface temperature once phase explosion has begun in a column: held (0.91 T_c, the "
+            "removal front's temperature, while the surface particle keeps gaining heat, then the particle's again: "
+            "the continuum's front, converges at 0.5 ns at 20x coarser spacings; identical where nothing is "
+            "ejected) or particle (the surface particle's, so each ejection exposes the mean of a colder particle "
+            "that reflects like the solid: the paper's literal rule)",
+            _Choice("particle", "held")),
         "free_surface": Param(
             "open", "the kernel support at the free surface: open (truncated: the paper) or mirror (each missing "
             "neighbour above the surface is the mirror image of a particle below, as an extra pair that "

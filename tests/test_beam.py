@@ -181,7 +181,7 @@ def test_the_step_between_pulses_does_not_cross_a_pulse():
     small = quiet(scene(**{**TRAIN_COLUMN, "numerics.max_time_step_between_pulses_s": None,
                            "laser.pulses": 2, "laser.repetition_rate_kHz": 1e5}))
     large = quiet(scene(**TRAIN_COLUMN, **{"laser.pulses": 2, "laser.repetition_rate_kHz": 1e5}))
-    assert large.attrs["n_steps"] < small.attrs["n_steps"] / 2
+    assert large.attrs["n_steps"] < 0.6 * small.attrs["n_steps"]  # the dark time's steps: 10 us at 5 ps or 1 ns
     assert np.allclose(large["depth_after_pulse"], small["depth_after_pulse"], rtol=0.01)
 
 

@@ -4,9 +4,10 @@ import numpy as np
 import pytest
 
 from sphablate import materials
+from sphablate.errors import SphablateWarning
 from sphablate.scene import Scene
 from sphablate.solver import Run, simulate
-from sphablate.solver.reduction import plan
+from sphablate.solver.reduction import auto_dimension, plan
 
 PAPER_BOX = {"size_um": [4.8, 4.8, 10.4], "spacing_um": 0.2}
 
@@ -47,21 +48,27 @@ def test_mirror_symmetry_with_odd_counts_and_in_2d():
         assert part.axis_surface()[0] == pytest.approx(full.axis_surface()[0], rel=1e-12)
 
 
-def test_short_pulse_uses_a_1d_column_and_matches_the_3d_box():
-    """1064 nm / 0.5 ns: the cold sides cannot reach the axis, a 1D column gives its depth.
-
-    At 0.1 um: at 0.2 um the 0.5 ns depth is not resolved (the ablated layer is a few spacings
-    thick, and the 1D and 3D kernels eject one whole layer more or less: 0.60 against 0.41 um,
-    docs/solver.md, Convergence); at 0.1 um both give 0.61 um.
-    """
-    scene = _scene(1064, 0.5, 10.0, dimension="auto", size_um=[4.8, 4.8, 3.0], spacing_um=0.1, boundary_layers=4)
+def test_auto_box_whose_sides_cannot_reach_the_axis_is_the_1d_column():
+    """515 nm / 10 ns / 2 J/cm2 (the surface stays below 0.8 Tc): the metal's diffusion length is short of the
+    sides of a wide box, so ``dimension: auto`` is the 1D column, and equals the 3D box."""
+    scene = _scene(515, 10.0, 2.0, dimension="auto", size_um=[12.0, 12.0, 3.0], spacing_um=0.2)
     reduced = simulate(scene)
     full = simulate(scene.with_updates({"numerics.reduce": False}))
     assert reduced.attrs["dimension_simulated"] == 1 and full.attrs["dimension_simulated"] == 3
-    assert "1D column" in reduced.attrs["reduction"]
-    assert reduced.attrs["n_particles"] == 30  # one column of the 3 um box
-    assert float(full["ablation_depth"]) > 0.2e-6
-    assert float(reduced["ablation_depth"]) == pytest.approx(float(full["ablation_depth"]), rel=0.01)
+    assert "1D column" in reduced.attrs["reduction"] and "the metal's" in reduced.attrs["reduction"]
+    assert float(reduced["peak_surface_temperature"]) == pytest.approx(float(full["peak_surface_temperature"]),
+                                                                       rel=1e-3)
+
+
+def test_auto_box_counts_the_near_critical_layer_and_says_what_its_sides_do():
+    """515 nm / 10 ns / 25 J/cm2 in the paper's box: the surface passes 0.8 Tc, the near-critical layer's
+    conduction reaches the cold sides, 3D is kept and the run says how far its axis depth is from the column's."""
+    scene = _scene(515, 10.0, 25.0, dimension="auto", **PAPER_BOX)
+    with pytest.warns(SphablateWarning, match="cold sides of this box reach the axis"):
+        ds = simulate(scene)
+    assert ds.attrs["dimension_simulated"] == 3
+    assert "near-critical" in ds.attrs["reduction"]
+    assert ds.attrs["column_ablation_depth_um"] > 1.05 * float(ds["ablation_depth"]) * 1e6
 
 
 def test_depth_cut_matches_the_full_column():
@@ -74,11 +81,14 @@ def test_depth_cut_matches_the_full_column():
     assert float(reduced["peak_surface_temperature"]) == pytest.approx(peak, rel=1e-4)
 
 
-@pytest.mark.parametrize("pulse,dimension", [(10.0, 3), (35.0, 3), (0.5, 1)])
-def test_paper_box_keeps_3d_where_the_cold_sides_reach_the_axis(pulse, dimension):
-    reduction = _plan(_scene(1064, pulse, 17.4, dimension="auto", **PAPER_BOX))
-    assert reduction.dimension == dimension
-    assert reduction.mirror == ((True, True) if dimension == 3 else (False, False))
+@pytest.mark.parametrize("pulse,peak,dimension", [(10.0, 4000.0, 3), (35.0, 3000.0, 3),
+                                                  (0.5, 5500.0, 3), (0.5, 3000.0, 1)])
+def test_auto_dimension_uses_the_near_critical_diffusivity_where_the_surface_reaches_it(pulse, peak, dimension):
+    """The paper's box: the metal's diffusion length reaches its sides at 10 and 35 ns, not at 0.5 ns; above 0.8 Tc the
+    near-critical layer's does at every pulse duration."""
+    scene = _scene(1064, pulse, 17.4, dimension="auto", **PAPER_BOX)
+    material = materials.load(scene.get("material"))
+    assert auto_dimension(scene, material, peak)[0] == dimension
 
 
 def test_reduce_false_reproduces_the_box_as_given():

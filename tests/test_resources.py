@@ -12,6 +12,7 @@ from sphablate.study import (
     run_runtime_min,
     run_steps,
 )
+from sphablate.study.resources import RUN_FIXED_SECONDS, _limit_min, _work_seconds, run_scenes
 
 PAPER = {}  # the defaults are the paper's 3D box: 4.8 x 4.8 x 10.4 um at 0.2 um
 QUICK_1D = {"domain": {"dimension": 1, "size_um": [6.0], "spacing_um": 0.2}}
@@ -74,5 +75,6 @@ def test_every_run_of_the_studies_fits_a_small_node(config):
     cfg = {**base, **yaml.safe_load(open(config))}
     plan = make_plan(cfg)
     for run in plan.runs.values():
-        assert 500 <= run_mem_mb(run.scene) <= 4000
-        assert 10 <= run_runtime_min(run.scene, 2) <= 60
+        scenes = run_scenes(run)  # a prediction: its column at every spacing of the refinement
+        assert all(500 <= run_mem_mb(scene) <= 4000 for scene in scenes)
+        assert 10 <= _limit_min(RUN_FIXED_SECONDS + sum(_work_seconds(scene, 2) for scene in scenes)) <= 120

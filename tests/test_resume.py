@@ -33,7 +33,7 @@ def _workdir(tmp_path, name):
     config = yaml.safe_load((REPO / "config" / "quick.yaml").read_text())
     config.update(study="resume", fluence_points=6, numba_cache_dir=str(REPO / ".numba_cache"))
     config["datasets"] = {"select": ["synthetic_test_515nm_10ns"]}
-    config["resolution"] = {"domain": {"dimension": 1, "size_um": [6.0], "spacing_um": 0.1, "boundary_layers": 4}}
+    config["readings"] = {}
     config["depth_figures"] = []
     (work / "config" / "resume.yaml").write_text(yaml.safe_dump(config))
     return work

@@ -38,8 +38,7 @@ ROOT = Path(__file__).resolve().parents[1]
 STUDY = "slurmtest"
 CONFIGS = ["config/quick.yaml", "config/slurmtest.yaml"]
 TARGETS = [f"results/{STUDY}/depths.nc", f"results/{STUDY}/runs/515nm_10ns/evolution/F7p500.nc"]
-# tests/slurm/study.yaml: 4 runs into depths.nc + the evolution run, in simulate_<batch> jobs
-# (plus the convergence sequences' runs that depths.nc's converged depths need)
+# tests/slurm/study.yaml: 4 predictions into depths.nc + the evolution run, in simulate_<batch> jobs
 N_RUNS = 5
 # A failure, not a pass, when a run has not finished by then (the study takes ~1-3 min).
 RUN_LIMIT_S = 600
@@ -151,7 +150,6 @@ def test_small_study_through_slurm_equals_local(slurm, tmp_path, capsys):
     import yaml
 
     from sphablate.study import make_plan, run_mem_mb
-    from sphablate.study.convergence import make_convergence_plan
     from sphablate.study.plan import batches
     from sphablate.study.resources import batch_runtime_min
 
@@ -174,8 +172,7 @@ def test_small_study_through_slurm_equals_local(slurm, tmp_path, capsys):
         config = _deep_merge(config, yaml.safe_load((slurm_dir / name).read_text()))
     plan = make_plan(config, basedir=slurm_dir)
     assert sum(len(b.runs) for b in batches([plan], config.get("run_batches", 2))) == N_RUNS
-    # depths.nc also carries the converged depths: the convergence sequences' runs are simulate jobs too
-    expected = batches([plan, make_convergence_plan(config, plan, slurm_dir)], config.get("run_batches", 2))
+    expected = batches([plan], config.get("run_batches", 2))
     assert len(simulate) == len(expected), [job["comment"] for job in jobs]
     assert any(job["comment"].startswith("rule_depths") for job in jobs)
     evolution = [job for job in simulate if "_evolution_" in job["comment"]]

@@ -81,7 +81,8 @@ def test_1d_surface_temperature_converges_to_the_analytic_solution(make_scene, p
 
 @pytest.mark.parametrize("overrides", [
     {},
-    {"laser": {"fluence_J_cm2": 20.0, "pulse_duration_ns": 0.5, "wavelength_nm": 1064.0}},
+    {"laser": {"fluence_J_cm2": 20.0, "pulse_duration_ns": 0.5, "wavelength_nm": 1064.0},
+     "domain": {"dimension": 1, "size_um": [10.0]}},
     {"numerics": {"surface_detection": "divergence"}},
     {"physics": {"density_in_conduction": "lattice"}},
     {"physics": {"dielectric_transition_pairs": "particle"}},

@@ -31,7 +31,7 @@ def _check_run(scene):
                          ids=["0.5ns_20J", "0.5ns_100J_430GW", "35ns_46.5J", "10ns_35J"])
 def test_extreme_pulses_stay_finite_and_conserve_energy(pulse, fluence):
     scene = Scene.from_dict({"laser": {"wavelength_nm": 1064, "pulse_duration_ns": pulse, "fluence_J_cm2": fluence},
-                             "domain": {**COLUMN, "size_um": [12.0]}})
+                             "domain": {**COLUMN, "size_um": [24.0]}})
     run = _check_run(scene)
     assert run.column_depths()[0].mean() > 0
 

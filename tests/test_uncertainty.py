@@ -14,6 +14,7 @@ from snakemake.utils import update_config
 from sphablate import materials
 from sphablate.analysis.metrics import band_scores
 from sphablate.analysis.sensitivity import band_design, crps_ensemble, saltelli_design, sobol_indices
+from sphablate.prediction import prediction_scene
 from sphablate.scene import Scene
 from sphablate.solver import simulate
 from sphablate.study import StudyError
@@ -142,14 +143,16 @@ def test_a_vapour_pressure_mix_is_log_uniform_between_the_two_constants():
 # --------------------------------------------------------------------------
 
 
-def test_the_paper_plan_has_128_band_samples_per_dataset_in_columns():
+def test_the_paper_plan_has_128_band_samples_per_dataset_at_the_nominal_predictions():
     config = _config(quick=False)
     plan = uq.make_uncertainty_plan(config, basedir=REPO)
     n_inputs = len(config["uncertainty"]["inputs"])
     assert (plan.design == "band").sum() == 128
     assert (plan.design == "saltelli").sum() == config["uncertainty"]["sobol_base_samples"] * (n_inputs + 2)
     for cond in plan.conditions.values():
-        assert cond.scene["domain"]["dimension"] == 1 and cond.scene["domain"]["spacing_um"] == 0.2
+        # every fluence's nominal is the study's full prediction, a run of the plan (shared with the main study)
+        assert [plan.runs[key].kind for key in cond.predictions] == ["prediction"] * len(cond.fluences)
+        assert all(plan.runs[key].variant == "full" for key in cond.predictions)
         rows = sorted(s for job in plan.jobs if job.condition == cond.name for s in job.samples)
         assert rows == list(range(len(plan.design)))  # every design row once per condition
     assert {12.9, 17.4} <= set(plan.conditions["1064nm_35ns"].fluences)
@@ -166,9 +169,12 @@ def _tiny_config(inputs):
     config = _config()
     config["uncertainty"].update(band_samples=4, sobol_base_samples=2, fluence_points=1, extra_fluences={},
                                  datasets=["lutey2013_1064nm_0p5ns"], inputs=inputs)
-    config["resolution"]["domain"]["size_um"] = [3.0]
     config["fluence_points"] = 1
     return config
+
+
+#: the spacing the tiny plans run their samples at (the nominal prediction's, given here)
+SPACING_UM = 0.05
 
 
 def test_the_band_of_one_fixed_input_collapses_to_the_deterministic_run():
@@ -176,11 +182,12 @@ def test_the_band_of_one_fixed_input_collapses_to_the_deterministic_run():
                                   "distribution": {"name": "uniform", "lower": 6700, "upper": 6700}}})
     plan = uq.make_uncertainty_plan(config, basedir=REPO)
     (job,) = plan.jobs
-    unc = uq.collect_uncertainty(plan, {job: uq.run_job(uq.job_params(plan, job))})
+    unc = uq.collect_uncertainty(plan, {job: uq.run_job(uq.job_params(plan, job), [SPACING_UM])})
     cond = plan.conditions[job.condition]
     fluence = cond.fluences[0]
-    deterministic = simulate(Scene.from_dict({**copy.deepcopy(cond.scene), "laser": {
-        **cond.scene["laser"], "fluence_J_cm2": fluence}}), check_memory=False)
+    nominal = Scene.from_dict({**copy.deepcopy(cond.scene), "laser": {**cond.scene["laser"], "fluence_J_cm2": fluence}})
+    deterministic = simulate(prediction_scene(nominal, SPACING_UM), check_memory=False)
+    assert float(unc["spacing"].sel(dataset="lutey2013_1064nm_0p5ns", fluence=fluence)) == SPACING_UM
     depth = unc["ablation_depth"].sel(dataset="lutey2013_1064nm_0p5ns", fluence=fluence).values
     assert depth[0] == pytest.approx(float(deterministic["ablation_depth"]) * 1e6, rel=1e-12)
     assert np.all(depth == depth[0]) and depth[0] > 0
@@ -194,7 +201,7 @@ def test_a_varied_input_spreads_the_band_and_a_stale_part_is_refused():
                                  "distribution": {"name": "uniform", "lower": 0.6, "upper": "material"}}})
     plan = uq.make_uncertainty_plan(config, basedir=REPO)
     (job,) = plan.jobs
-    part = uq.run_job(uq.job_params(plan, job))
+    part = uq.run_job(uq.job_params(plan, job), [SPACING_UM])
     unc = uq.collect_uncertainty(plan, {job: part})
     q = unc["ablation_depth_quantile"].sel(dataset="lutey2013_1064nm_0p5ns").values
     assert q[2, -1] > q[0, -1]  # lower reflectivity, more absorbed: the band has a width

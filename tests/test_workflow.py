@@ -21,7 +21,6 @@ import yaml
 from sphablate import datasets
 from sphablate.io import load_dataset
 from sphablate.study import EVOLUTION, StudyError, condition_id, fluence_grid, fluence_tag, make_plan, parse_fluence_tag
-from sphablate.study.convergence import make_convergence_plan
 from sphablate.study.plan import batches
 from sphablate.study.uncertainty import make_uncertainty_plan
 
@@ -83,16 +82,23 @@ def test_paper_plan():
     plan = make_plan(paper_config(), REPO)
     assert plan.study == "paper"
     assert sorted(plan.cards) == sorted(p.stem for p in datasets.card_paths(REPO / "data/experimental"))
-    # 8 fluences each; Lutey 515 nm single and multi share their runs; no_evaporation only for 35 ns
-    assert len(plan.entries) == 6 * 8
-    assert len(plan.runs) == 5 * 8 + 1
+    # 8 fluences each; the full prediction and the paper box on every dataset, no_evaporation for 35 ns; Lutey
+    # 515 nm single and multi share their runs
+    assert len(plan.entries) == 6 * 8 * 2
+    assert len(plan.runs) == 5 * 8 * 2 + 1
     variants = {(d, v) for d, v in plan.pairs}
     assert ("colina2011_1064nm_35ns", "no_evaporation") in variants
     assert sum(v == "no_evaporation" for _, v in variants) == 1
     for run in plan.runs.values():
-        domain = run.scene["domain"]
-        expected = (3 if run.variant == EVOLUTION else "auto", [4.8, 4.8, 10.4], 0.2)  # Figs 5-6: the whole box
-        assert (domain["dimension"], domain["size_um"], domain["spacing_um"]) == expected
+        if run.variant == EVOLUTION:  # Figs 5-6: the whole box
+            assert (run.kind, run.scene["domain"]["dimension"]) == ("reading", 3)
+        elif run.variant == "paper_box":  # the paper's literal reading, as given
+            domain = run.scene["domain"]
+            assert run.kind == "reading"
+            assert (domain["dimension"], domain["size_um"], domain["spacing_um"]) == (3, [4.8, 4.8, 10.4], 0.2)
+            assert run.scene["numerics"]["phase_explosion_front"] == "particle"
+        else:  # a prediction: its geometry and spacing are its own
+            assert run.kind == "prediction" and run.scene["numerics"]["phase_explosion_front"] == "held"
     scene = plan.runs[("1064nm_35ns", "no_evaporation", "F46p500")].scene
     assert scene["physics"]["evaporation"] is False
     assert (scene["laser"]["wavelength_nm"], scene["laser"]["pulse_duration_ns"],
@@ -107,8 +113,7 @@ def test_paper_plan():
 
 def test_quick_plan_is_small():
     plan = make_plan(quick_config(), REPO)
-    assert len(plan.runs) <= 20
-    assert all(r.dimension == 1 for r in plan.runs.values() if r.variant != EVOLUTION)
+    assert len(plan.runs) <= 40
     assert plan.evolution.scene["domain"]["size_um"] == [2.4, 2.4, 4.0]
 
 
@@ -130,8 +135,9 @@ def test_solid_reflectivity_override_gets_its_own_condition(tmp_path):
     (lambda c: c["datasets"]["options"].update({"nope": {}}), "no card for nope"),
     (lambda c: c["datasets"].update({"select": ["nope"]}), "no card for nope"),
     (lambda c: c["datasets"]["options"]["colina2011_1064nm_35ns"].update({"variants": ["x"]}),
-     "unknown variant 'x'"),
-    (lambda c: c["resolution"]["domain"].update({"spacing_um": 0.7}), "invalid scene"),
+     "unknown variant or reading 'x'"),
+    (lambda c: c["readings"]["paper_box"]["domain"].update({"spacing_um": 0.7}), "invalid scene"),
+    (lambda c: c["readings"].update({"full": {}}), "in both variants and readings"),
     (lambda c: c["variants"].update({EVOLUTION: {}}), "reserved"),
     (lambda c: c["depth_figures"][0]["datasets"].append("nope"), "not in the study"),
     # keys the study sets per run are refused, not silently replaced
@@ -171,15 +177,16 @@ def test_dry_run_of_the_paper_study_lists_every_job(tmp_path):
     out = snakemake("-n", "--cores", "2", cwd=work)
     assert out.returncode == 0, out.stderr + out.stdout
     counts = job_counts(out.stdout)
-    # the 41 runs and the convergence sequences' in batches of one (condition, variant), one simulate_<batch>
-    # job each; the uncertainty study's jobs; then the tables and figures
+    # the 81 runs (40 predictions, 40 paper-box readings, the evolution run) and the uncertainty study's nominal
+    # predictions at its own fluences in batches of one (condition, variant), one simulate_<batch> job each; the
+    # uncertainty study's jobs; then the tables and figures
     config = paper_config()
     plan = make_plan(config, REPO)
-    jobs = batches([plan, make_convergence_plan(config, plan, REPO)], 2)
-    assert sum(len(b.runs) for b in batches([plan], 2)) == 41
+    uncertainty = make_uncertainty_plan(config, plan, REPO)
+    jobs = batches([plan, uncertainty], 2)
+    assert sum(len(b.runs) for b in batches([plan], 2)) == 81
     assert {rule: n for rule, n in counts.items() if rule.startswith("simulate_")} == \
         {f"simulate_{b.name}": 1 for b in jobs}
-    uncertainty = make_uncertainty_plan(config, plan, REPO)
     parts = {rule: n for rule, n in counts.items() if rule.startswith("uncertainty_") and rule != "uncertainty_collect"}
     assert parts == {f"uncertainty_{job.name}": 1 for job in uncertainty.jobs}
     assert counts["depth_figure"] == 4 and counts["optics_figure"] == 2 and counts["evolution_figure"] == 2
@@ -204,12 +211,12 @@ def test_dry_run_picks_up_a_new_card(tmp_path):
     assert out.returncode == 0, out.stderr + out.stdout
     # the synthetic card (515 nm, 10 ns, 6-9 J/cm2) joins the 515nm_10ns condition with
     # 8 fluences of its own (its measured 6 and 9 J/cm2 are the ends of its grid): the batches of
-    # 515nm_10ns/full (and its convergence sequences) grow, no other simulate job appears
+    # 515nm_10ns/full and /paper_box grow, no other simulate job appears
     counts = job_counts(out.stdout)
     config = paper_config()
     plan = make_plan(config, REPO)
     assert sum(n for rule, n in counts.items() if rule.startswith("simulate_")) == len(batches(
-        [plan, make_convergence_plan(config, plan, REPO)], 2))
+        [plan, make_uncertainty_plan(config, plan, REPO)], 2))
     assert "simulate_515nm_10ns_full_0" in counts and "simulate_515nm_10ns_full_1" in counts
 
 
@@ -221,7 +228,7 @@ def test_synthetic_dataset_reaches_depths_and_metrics(tmp_path):
     config = quick_config()
     config.update(study="synthetic", fluence_points=2, numba_cache_dir=str(REPO / ".numba_cache"))
     config["datasets"] = {"select": [SYNTHETIC_ID]}
-    config["resolution"] = {"domain": {"dimension": 1, "size_um": [4.0], "spacing_um": 0.2}}
+    config["readings"] = {}
     config["depth_figures"] = [{"name": "fig99", "datasets": [SYNTHETIC_ID], "title": "synthetic"}]
     (work / "config" / "synthetic.yaml").write_text(yaml.safe_dump(config))
     targets = ["results/synthetic/depths.nc", "results/synthetic/metrics.csv"]

@@ -1,26 +1,33 @@
-"""An independent reference: the 1D heat problem of a scene solved by finite volumes (no removal).
+"""An independent continuum reference: the 1D ablation problem of a scene solved by finite volumes.
 
-The SPH solver's continuum problem in a column, without evaporation or phase explosion, is
+The SPH solver's continuum problem in a column of material (Zhong et al. 2024, Secs 3.1-3.3) is
 
-    rho0 dh/dt = d/dz ( k_eff(T) dT/dz ) + s(z, t),      T = T(h),      0 < z < L      (1)
+    rho0 dh/dt = d/dz ( k_eff(T) dT/dz ) + s(z, t),      T = T(h),      s(t) < z < L      (1)
 
 with h the specific enthalpy of the material (latent heat of fusion included), rho0 the 300 K
-density (the particles never move: mass per lattice volume is fixed), and k_eff = k(T) with
-the lattice density reading, k(T) (rho0 / rho(T))^2 with the paper's reading (``density``:
-V = m / rho(T) in both particles of every pair, Eq. 8). The laser enters either at the surface
-(``deposition="surface"``: flux (1 - R(T_s)) I(t) into the top cell) or by Beer-Lambert
-absorption (``"beer_lambert"``: the source s = -d/dz [(1 - R(T_s)) I(t) exp(-int_0^z alpha dz')]
-with alpha(T) of each cell, Eqs 10, 20 of Zhong et al. 2024). The surface loses the Eq. 9 flux;
-the bottom is held at 300 K (the sink layers).
+density (mass per lattice volume is fixed: the particles never move), and k_eff = k(T) with the
+lattice density reading, k(T) (rho0 / rho(T))^2 with the paper's reading (``density``: V = m / rho(T)
+in both particles of every pair, Eq. 8). The laser enters at the surface (``deposition="surface"``:
+the flux (1 - R(T_s)) I(t) into the top cell, the limit of the paper's one-spacing absorption) or by
+Beer-Lambert absorption (``"beer_lambert"``: s = -d/dz [(1 - R(T_s)) I(t) exp(-int alpha dz')] with
+alpha(T) of each cell, Eqs 10, 20). The surface loses the Eq. 9 flux and, with evaporation, the
+latent heat L_v mdot(T_s) of the Hertz-Knudsen flux (Eq. 15), which also removes its mass; material
+that reaches 0.91 T_c is removed by phase explosion (Sec. 3.2). The bottom is held at 300 K.
 
-Discretisation (independent of the SPH code, sharing only the material laws): cell-centred
-finite volumes on a grid that is fine at the surface and grows geometrically with depth; the
-face flux is the Kirchhoff form (phi(T_i) - phi(T_j)) / d_ij with phi = int k_eff dT evaluated
-by Simpson's rule over the two temperatures (a steady flux with k(T) to third order); explicit
-Euler on the enthalpy with dt below the stability bound; the pulse energy of each step is the
-exact Eq. 12 integral; the surface temperature (reflectivity, heat loss, the reported value) is
-T at z = 0 extrapolated from the top two cell centres. Spatial order 2, time order 1 with steps
-(set by the nm-wide surface cells) far below the spatial error.
+Discretisation (independent of the SPH code, sharing only the material laws and the laser's exact
+pulse integral): cell-centred finite volumes in material coordinates (a cell keeps its mass; the
+removed surface moves through the cells), uniform cells of ``cell_m`` down to a depth the removal
+cannot pass, then growing geometrically; the face flux is the Kirchhoff form
+(phi(T_i) - phi(T_j)) / d_ij with phi = int k_eff dT evaluated by Simpson's rule over the two
+temperatures; backward Euler in time with the enthalpy linearised about the latest iterate
+(h^{k+1} = h^k + c_eff (T^{k+1} - T^k), a tridiagonal solve per pass, passes until |dT| < 0.01 K),
+so the energy of every step balances to round-off; the step is limited by the temperature change per
+step and by the removal (at most a few cells per step). The surface temperature (reflectivity,
+evaporation, heat loss) is T at the top face, extrapolated from the top two cell centres. Removal: a
+top cell whose centre reaches 0.91 T_c leaves whole (so the front is resolved to one cell), the
+evaporated mass leaves the top cell, which merges into the next once thinner than a tenth of a cell.
+Spatial order 1 in the front position and 2 in the temperatures; :func:`solve_ablation`'s error is
+measured by halving ``cell_m`` (``tests/test_finite_volume.py``).
 """
 
 from __future__ import annotations
@@ -30,13 +37,18 @@ import math
 import numpy as np
 from numba import njit
 
-from sphablate.physics.laser import fluence_between
+from sphablate.physics.laser import train_fluence_between
 from sphablate.physics.losses import heat_loss_flux
 from sphablate.physics.optics import absorption_coefficient, reflectivity
+from sphablate.physics.removal import evaporation_flux
 from sphablate.physics.roughness import rough_reflectivity
 from sphablate.physics.thermo import conductivity, density, effective_heat_capacity, temperature
 
-__all__ = ["geometric_grid", "solve_column"]
+__all__ = ["geometric_grid", "ablation_grid", "solve_column", "solve_ablation"]
+
+#: audit entries of :func:`solve_ablation` [J/m2], in the order the march returns them
+AUDIT = ("incident", "absorbed", "surface_loss", "evaporation_latent", "evaporation_sensible", "ejected",
+         "bottom_sink", "enthalpy_change")
 
 
 def geometric_grid(depth_m: float, first_cell_m: float, growth: float = 1.03, largest_cell_m: float = 50e-9):
@@ -49,6 +61,19 @@ def geometric_grid(depth_m: float, first_cell_m: float, growth: float = 1.03, la
         w = min(w * growth, largest_cell_m)
     widths.append(depth_m - total)
     return np.asarray(widths)
+
+
+def ablation_grid(depth_m: float, cell_m: float, uniform_m: float, growth: float = 1.05,
+                  largest_cell_m: float = 50e-9):
+    """Cell widths [m]: ``cell_m`` down to ``uniform_m`` (the depth the removal may reach and the layer it heats),
+    then growing by ``growth`` per cell up to ``largest_cell_m``, summing to ``depth_m``."""
+    uniform_m = min(uniform_m, depth_m)
+    n = max(1, int(uniform_m / cell_m + 1e-9))
+    widths = np.full(n, cell_m)
+    rest = depth_m - n * cell_m
+    if rest > 1e-3 * cell_m:
+        widths = np.concatenate([widths, geometric_grid(rest, cell_m * growth, growth, largest_cell_m)])
+    return widths
 
 
 @njit(cache=True)
@@ -67,133 +92,272 @@ def _face_conductivity(Ta, Tb, ka, kb, p, lattice_density, rho0):
 
 
 @njit(cache=True)
-def _surface_temperature(T, centres, widths):
-    """T at z = 0, extrapolated linearly from the centres of the top two cells (second order)."""
-    return T[0] + (T[0] - T[1]) * 0.5 * widths[0] / (centres[1] - centres[0])
+def _surface_temperature(T, widths, first):
+    """T at the top face of cell ``first``, extrapolated linearly from the centres of the top two cells."""
+    return T[first] + (T[first] - T[first + 1]) * widths[first] / (widths[first] + widths[first + 1])
 
 
 @njit(cache=True)
-def _march(h, widths, p, rho0, t_end, fluence, duration, wavelength, solid_R, fresnel, double_fraction, heat_loss,
-           beer_lambert, lattice_density, sample_dt, samples, peak):
+def _surface_fluxes(Ts, incident, wavelength, solid_R, fresnel, double_fraction, p, evaporation, heat_loss):
+    """(absorbed flux (1 - R(T_s)) I [W/m2], Hertz-Knudsen flux [kg/(m2 s)], heat-loss flux [W/m2]) at T_s [K]."""
+    R = rough_reflectivity(reflectivity(Ts, wavelength, solid_R, fresnel, p), double_fraction)
+    mdot = evaporation_flux(Ts, p) if evaporation and Ts >= p.melting_point else 0.0
+    loss = heat_loss_flux(Ts, p) if heat_loss else 0.0
+    return (1.0 - R) * incident, mdot, loss
+
+
+@njit(cache=True)
+def _thomas(lower, diag, upper, rhs, x, lo, hi):
+    """Solve the tridiagonal system on rows lo..hi in place (x receives the solution; diag, rhs are overwritten)."""
+    for i in range(lo + 1, hi + 1):
+        w = lower[i] / diag[i - 1]
+        diag[i] -= w * upper[i - 1]
+        rhs[i] -= w * rhs[i - 1]
+    x[hi] = rhs[hi] / diag[hi]
+    for i in range(hi - 1, lo - 1, -1):
+        x[i] = (rhs[i] - upper[i] * x[i + 1]) / diag[i]
+
+
+@njit(cache=True)
+def _march(h, widths, p, rho0, t_end, fluence, duration, pulses, period, wavelength, solid_R, fresnel,
+           double_fraction, heat_loss, beer_lambert, lattice_density, evaporation, phase_explosion, dt_max, dT_max,
+           cell_m, sample_dt, samples, audit, state):
+    """Step (1) from t = 0 to t_end [s]; h [J/kg] and widths [m] are updated in place (cells above state[0] removed).
+
+    samples[j] = (t, T_s, depth) every sample_dt; audit (see AUDIT) and state = (first cell, peak T_s, depth
+    [m], phase-explosion depth [m], steps) are filled in."""
     n = h.size
-    centres = np.empty(n)
-    z = 0.0
-    for i in range(n):
-        centres[i] = z + 0.5 * widths[i]
-        z += widths[i]
+    T0 = p.ambient_temperature
+    T_pe = p.phase_explosion_fraction * p.critical_temperature
+    h_old = np.empty(n)
     T = np.empty(n)
-    k = np.empty(n)
+    Tk = np.empty(n)
     c = np.empty(n)
-    flux = np.empty(n + 1)  # flux[i]: into cell i through its top face, W/m2 (flux[n]: bottom face)
-    source = np.empty(n)
+    k = np.empty(n)
+    G = np.zeros(n + 1)  # G[i]: conductance [W/(m2 K)] between cell i-1 and i (G[n]: the bottom sink)
+    lower = np.empty(n)
+    diag = np.empty(n)
+    upper = np.empty(n)
+    rhs = np.empty(n)
+    source = np.zeros(n)
+    for i in range(n):
+        T[i] = temperature(h[i], p)
+    first = 0
     t = 0.0
+    dt = min(dt_max, t_end) * 1e-2
     next_sample = 0
-    absorbed = 0.0
-    lost = 0.0
-    sunk = 0.0
-    while t < t_end * (1.0 - 1e-14):
-        dt_limit = t_end - t
-        for i in range(n):
-            T[i] = temperature(h[i], p)
-            k[i] = _k_eff(T[i], p, lattice_density, rho0)
-            c[i] = effective_heat_capacity(T[i], p)
-        for i in range(1, n):
-            d = centres[i] - centres[i - 1]
-            keff = _face_conductivity(T[i - 1], T[i], k[i - 1], k[i], p, lattice_density, rho0)
-            flux[i] = keff * (T[i - 1] - T[i]) / d
-            # explicit stability: each cell gives at most 0.4 of its heat capacity per kelvin per face
-            cap = rho0 * min(widths[i - 1] * c[i - 1], widths[i] * c[i]) * d
-            dt_limit = min(dt_limit, 0.4 * cap / keff)
-        # bottom face to the 300 K sink half a cell below the last centre
-        flux[n] = k[n - 1] * (T[n - 1] - p.ambient_temperature) / (0.5 * widths[n - 1])
-        dt_limit = min(dt_limit, 0.2 * rho0 * widths[n - 1] ** 2 * c[n - 1] / k[n - 1])
-        dt = dt_limit
-        Ts = _surface_temperature(T, centres, widths)
-        R = rough_reflectivity(reflectivity(Ts, wavelength, solid_R, fresnel, p), double_fraction)
-        incident = fluence_between(t, t + dt, fluence, duration) / dt  # mean intensity over the step, W/m2
-        q = (1.0 - R) * incident
-        loss = heat_loss_flux(Ts, p) if heat_loss else 0.0
-        for i in range(n):
-            source[i] = 0.0
-        if beer_lambert:
-            optical = 0.0
-            for i in range(n):
-                a = absorption_coefficient(T[i], wavelength, p)
-                top = math.exp(-optical)
-                optical += a * widths[i]
-                source[i] = q * (top - math.exp(-optical))
-            source[n - 1] += q * math.exp(-optical)  # what passes the column is absorbed at its bottom
-        else:
-            source[0] = q
-        source[0] -= loss
-        flux[0] = 0.0
-        for i in range(n):
-            h[i] += dt * (flux[i] - flux[i + 1] + source[i]) / (rho0 * widths[i])
-        absorbed += q * dt
-        lost += loss * dt
-        sunk += flux[n] * dt
+    depth = 0.0
+    depth_pe = 0.0
+    peak = T0
+    steps = 0
+    energy_start = 0.0
+    for i in range(n):
+        energy_start += rho0 * widths[i] * h[i]
+    while t < t_end * (1.0 - 1e-14) and first < n - 2:
+        dt = min(dt, dt_max, t_end - t)
+        # active cells: down to the deepest one warmer than 300 K + 1e-6 K plus a margin (deeper cells stay at 300 K)
+        last = first + 2
+        for i in range(first, n):
+            if T[i] > T0 + 1e-6:
+                last = i
+        last = min(n - 1, last + 32)
+        for i in range(first, last + 1):
+            h_old[i] = h[i]
+            Tk[i] = T[i]
+        incident = train_fluence_between(t, t + dt, fluence, duration, pulses, period) / dt
+        mdot = 0.0
+        q = 0.0
+        loss = 0.0
+        Ts = T0
+        for _ in range(20):
+            for i in range(first, last + 1):
+                c[i] = effective_heat_capacity(Tk[i], p)
+                k[i] = _k_eff(Tk[i], p, lattice_density, rho0)
+            for i in range(first + 1, last + 1):
+                d = 0.5 * (widths[i - 1] + widths[i])
+                G[i] = _face_conductivity(Tk[i - 1], Tk[i], k[i - 1], k[i], p, lattice_density, rho0) / d
+            # the cell below the active range is at 300 K (the column's bottom: the sink half a cell below)
+            G[last + 1] = k[last] / (0.5 * widths[last]) if last == n - 1 else \
+                _face_conductivity(Tk[last], T0, k[last], _k_eff(T0, p, lattice_density, rho0), p, lattice_density,
+                                   rho0) / (0.5 * (widths[last] + widths[last + 1]))
+            Ts = _surface_temperature(Tk, widths, first)
+            q, mdot, loss = _surface_fluxes(Ts, incident, wavelength, solid_R, fresnel, double_fraction, p,
+                                            evaporation, heat_loss)
+            for i in range(first, last + 1):
+                source[i] = 0.0
+            if beer_lambert:
+                optical = 0.0
+                for i in range(first, last + 1):
+                    top = math.exp(-optical)
+                    optical += absorption_coefficient(Tk[i], wavelength, p) * widths[i]
+                    source[i] = q * (top - math.exp(-optical))
+                source[last] += q * math.exp(-optical)
+            else:
+                source[first] = q
+            source[first] -= loss + p.latent_heat_vaporisation * mdot
+            for i in range(first, last + 1):
+                m = rho0 * widths[i]
+                up = G[i] if i > first else 0.0
+                down = G[i + 1]
+                lower[i] = -dt * up
+                upper[i] = -dt * down
+                diag[i] = m * c[i] + dt * (up + down)
+                rhs[i] = m * (c[i] * Tk[i] - h[i] + h_old[i]) + dt * source[i]
+            rhs[last] += dt * G[last + 1] * T0
+            _thomas(lower, diag, upper, rhs, T, first, last)
+            change = 0.0
+            for i in range(first, last + 1):
+                h[i] = h[i] + c[i] * (T[i] - Tk[i])
+                change = max(change, abs(T[i] - Tk[i]))
+                Tk[i] = temperature(h[i], p)
+            if change < 1e-2:
+                break
+        step_change = 0.0
+        for i in range(first, last + 1):
+            T[i] = Tk[i]
+            step_change = max(step_change, abs(T[i] - temperature(h_old[i], p)))
+        audit[0] += incident * dt
+        audit[1] += q * dt
+        audit[2] += loss * dt
+        audit[3] += p.latent_heat_vaporisation * mdot * dt
+        audit[6] += G[last + 1] * (T[last] - T0) * dt
         t += dt
-        for i in range(2):
-            T[i] = temperature(h[i], p)
-        Tn = _surface_temperature(T, centres, widths)
-        if Tn > peak[0]:
-            peak[0] = Tn
-        while next_sample < samples.shape[0] and t >= next_sample * sample_dt:
+        steps += 1
+        peak = max(peak, Ts)
+        # removal: evaporated mass from the top cell, then phase explosion of cells at 0.91 T_c
+        removed = 0
+        if mdot > 0.0:
+            dz = min(mdot * dt / rho0, widths[first])
+            audit[4] += rho0 * dz * h[first]
+            widths[first] -= dz
+            depth += dz
+            if widths[first] < 0.1 * cell_m:
+                # merge the sliver into the cell below (mass and enthalpy conserved)
+                m0 = rho0 * widths[first]
+                m1 = rho0 * widths[first + 1]
+                h[first + 1] = (m0 * h[first] + m1 * h[first + 1]) / (m0 + m1)
+                widths[first + 1] += widths[first]
+                T[first + 1] = temperature(h[first + 1], p)
+                widths[first] = 0.0
+                first += 1
+        while phase_explosion and first < n - 2 and T[first] >= T_pe:
+            audit[5] += rho0 * widths[first] * h[first]
+            depth += widths[first]
+            depth_pe += widths[first]
+            first += 1
+            removed += 1
+        while next_sample < samples.shape[0] and t >= next_sample * sample_dt * (1.0 - 1e-12):
             samples[next_sample, 0] = t
-            samples[next_sample, 1] = Tn
+            samples[next_sample, 1] = _surface_temperature(T, widths, first)
+            samples[next_sample, 2] = depth
             next_sample += 1
-    return absorbed, lost, sunk
+        # next step: about dT_max per step, fewer than four cells removed
+        grow = dT_max / max(step_change, 1e-30)
+        if removed > 3:
+            grow = min(grow, 0.5)
+        dt *= min(1.5, max(0.5, grow))
+    energy_end = 0.0
+    for i in range(first, n):
+        energy_end += rho0 * widths[i] * h[i]
+    audit[7] = energy_end - energy_start
+    state[0] = first
+    state[1] = peak
+    state[2] = depth
+    state[3] = depth_pe
+    state[4] = steps
 
 
-def solve_column(scene, widths=None, deposition: str = "surface", samples: int = 501):
-    """Solve (1) for the laser and material of a scene (its removal switched off by construction).
+def _inputs(scene):
+    """(the scene with its spacing resolved, material, wavelength [m], solid reflectivity, column depth [m])."""
+    from sphablate.solver.run import scene_material, solid_reflectivity
+
+    scene = scene.resolved()[0]
+    material = scene_material(scene)
+    depth = (scene.get("domain.size_um")[-1] - scene.get("domain.boundary_layers") * scene.get("domain.spacing_um"))
+    return scene, material, scene.get("laser.wavelength_nm") * 1e-9, solid_reflectivity(scene, material), depth * 1e-6
+
+
+def solve_ablation(scene, cell_m: float = 1e-9, uniform_m: float | None = None, deposition: str = "surface",
+                   removal: bool = True, widths=None, dt_max_s: float | None = None,
+                   max_temperature_change_K: float = 20.0, samples: int = 501):
+    """Solve (1) for the laser, material and physics of a scene, with removal (its switches) or without.
 
     Parameters
     ----------
     scene : sphablate.scene.Scene
-        Laser, material, ``physics`` switches (``fresnel_reflectivity``, ``heat_loss``, the roughness,
-        ``density_in_conduction``, ``dielectric_transition``, ``temperature_dependent_properties``)
-        and the column depth (``domain.size_um[-1]`` minus the sink layers) are taken from it.
-    widths : array, optional
-        Cell widths [m] from the surface; default :func:`geometric_grid` from 2 nm.
+        Laser (wavelength, the peak fluence F0 on the axis whatever its convention, pulse train), material and
+        ``physics`` switches (``evaporation``, ``phase_explosion``, ``fresnel_reflectivity``, ``heat_loss``, the
+        roughness, ``density_in_conduction``, ``dielectric_transition``, ``temperature_dependent_properties``);
+        the column depth is ``domain.size_um[-1]`` minus the sink layers.
+    cell_m : float
+        Width [m] of the uniform cells at the surface.
+    uniform_m : float, optional
+        Depth [m] of the uniform cells; default the recession bound of the reduction plus 1 um.
     deposition : {"surface", "beer_lambert"}
         Where the absorbed laser power enters.
+    removal : bool
+        False: no evaporation and no phase explosion whatever the scene says.
+    widths : array, optional
+        Cell widths [m] from the surface instead of :func:`ablation_grid`.
+    dt_max_s : float, optional
+        Largest step [s]; default the end time / 4000.
+    max_temperature_change_K : float
+        The step aims at this largest temperature change per step.
     samples : int
-        Surface-temperature samples over the run.
+        History samples over the run.
 
     Returns
     -------
     dict
-        ``time`` [s] and ``surface_temperature`` [K] (at z = 0, extrapolated from the top two cells)
-        at the samples,
-        ``peak_surface_temperature`` [K] over every step, ``T`` [K] per cell at the end,
-        ``widths`` [m], and the audit: ``absorbed``, ``surface_loss``, ``bottom_sink`` and
-        ``enthalpy_change`` [J/m2].
+        ``depth``, ``depth_phase_explosion``, ``depth_evaporation`` [m]; ``peak_surface_temperature`` [K];
+        ``time`` [s], ``surface_temperature`` [K], ``depth_history`` [m] at the samples; ``T`` [K] and
+        ``widths`` [m] of the cells left; ``steps``; the audit [J/m2] (:data:`AUDIT`) and
+        ``energy_balance_error`` = absorbed - loss - latent - sensible - ejected - sink - enthalpy change.
     """
-    from sphablate import materials
+    from sphablate.solver import reduction
 
-    d = scene.data
-    dom, las, phy = d["domain"], d["laser"], d["physics"]
-    material = materials.load(d["material"], d.get("material_parameters") or {}).with_options(
-        dielectric_transition=phy["dielectric_transition"],
-        constant_properties=not phy["temperature_dependent_properties"])
-    wavelength = las["wavelength_nm"] * 1e-9
-    solid_R = float(material.solid_reflectivity(wavelength) if las["solid_reflectivity"] is None
-                    else las["solid_reflectivity"])
-    depth = (dom["size_um"][-1] - dom["boundary_layers"] * dom["spacing_um"]) * 1e-6
-    widths = geometric_grid(depth, 2e-9) if widths is None else np.asarray(widths, dtype=float)
     if deposition not in ("surface", "beer_lambert"):
         raise ValueError(f"deposition = {deposition!r}: 'surface' or 'beer_lambert'")
+    scene, material, wavelength, solid_R, depth = _inputs(scene)
+    d = scene.data
+    las, phy = d["laser"], d["physics"]
+    if widths is None:
+        if uniform_m is None:
+            uniform_m = reduction.max_recession(scene, material, solid_R) + 1e-6
+        widths = ablation_grid(depth, cell_m, uniform_m)
+    widths = np.array(widths, dtype=float)
     rho0 = float(material.density(300.0))
     h = np.zeros(widths.size)
     end = scene.end_time_s
-    table = np.full((samples, 2), np.nan)
-    peak = np.array([material.parameters["ambient_temperature_K"]])
-    absorbed, lost, sunk = _march(h, widths, material.params, rho0, end, las["fluence_J_cm2"] * 1e4,
-                                  las["pulse_duration_ns"] * 1e-9, wavelength, solid_R, phy["fresnel_reflectivity"],
-                                  scene.double_reflection_fraction,
-                                  phy["heat_loss"], deposition == "beer_lambert",
-                                  phy["density_in_conduction"] == "lattice", end / (samples - 1), table, peak)
-    return {"time": table[:, 0], "surface_temperature": table[:, 1], "peak_surface_temperature": float(peak[0]),
-            "T": material.temperature(h), "widths": widths, "absorbed": absorbed, "surface_loss": lost,
-            "bottom_sink": sunk, "enthalpy_change": float(np.sum(rho0 * widths * h))}
+    table = np.full((samples, 3), np.nan)
+    audit = np.zeros(len(AUDIT))
+    state = np.zeros(5)
+    _march(h, widths, material.params, rho0, end, scene.peak_fluence_J_m2, las["pulse_duration_ns"] * 1e-9,
+           las["pulses"], scene.pulse_period_s if las["pulses"] > 1 else 1.0, wavelength, solid_R,
+           phy["fresnel_reflectivity"], scene.double_reflection_fraction, phy["heat_loss"],
+           deposition == "beer_lambert", phy["density_in_conduction"] == "lattice",
+           removal and phy["evaporation"], removal and phy["phase_explosion"],
+           dt_max_s if dt_max_s is not None else end / 4000, max_temperature_change_K, cell_m,
+           end / (samples - 1), table, audit, state)
+    first = int(state[0])
+    result = dict(zip(AUDIT, audit.tolist()))
+    result["energy_balance_error"] = (result["absorbed"] - result["surface_loss"] - result["evaporation_latent"]
+                                      - result["evaporation_sensible"] - result["ejected"] - result["bottom_sink"]
+                                      - result["enthalpy_change"])
+    result.update(depth=float(state[2]), depth_phase_explosion=float(state[3]),
+                  depth_evaporation=float(state[2] - state[3]), peak_surface_temperature=float(state[1]),
+                  steps=int(state[4]), time=table[:, 0], surface_temperature=table[:, 1],
+                  depth_history=table[:, 2], T=material.temperature(h[first:]), widths=widths[first:].copy())
+    return result
+
+
+def solve_column(scene, widths=None, deposition: str = "surface", samples: int = 501):
+    """The heat problem (1) of a scene without removal (:func:`solve_ablation` with ``removal=False``) on
+    ``widths`` (default :func:`geometric_grid` from 2 nm).
+
+    Returns the dict of :func:`solve_ablation` plus ``enthalpy_change`` as the audit's closing term.
+    """
+    _, _, _, _, depth = _inputs(scene)
+    widths = geometric_grid(depth, 2e-9) if widths is None else np.asarray(widths, dtype=float)
+    return solve_ablation(scene, cell_m=float(widths[0]), deposition=deposition, removal=False, widths=widths,
+                          samples=samples)

@@ -146,7 +146,8 @@ def metrics_table(depths: xr.Dataset, pairs: list[tuple[str, str]],
     Returns
     -------
     pandas.DataFrame
-        Columns ``dataset, variant, n_points``, then :data:`METRIC_COLUMNS` (numbers; NaN where
+        Columns ``dataset, variant, geometry`` (what the row scores: a prediction's geometry or a reading's box),
+        ``n_points``, then :data:`METRIC_COLUMNS` (numbers; NaN where
         nothing was compared), ``status`` (:data:`OK`, :data:`NO_POINTS`, or why the points
         were not compared), :data:`BAND_COLUMNS` and ``fluences_J_cm2`` (the measured fluences,
         ``;``-separated).
@@ -159,7 +160,8 @@ def metrics_table(depths: xr.Dataset, pairs: list[tuple[str, str]],
         md = depths["measured_depth"].sel(dataset=dataset).values
         keep = np.isfinite(mf)
         mf, rf, md = mf[keep], rf[keep], md[keep]
-        row = {"dataset": dataset, "variant": variant, "n_points": int(mf.size),
+        row = {"dataset": dataset, "variant": variant, "geometry": _geometry_of(depths, dataset, variant),
+               "n_points": int(mf.size),
                **{name: math.nan for name in METRIC_COLUMNS},
                "band_coverage": math.nan, "crps_um": math.nan, "n_band_points": 0,
                "fluences_J_cm2": ";".join(f"{f:g}" for f in mf)}
@@ -185,5 +187,15 @@ def metrics_table(depths: xr.Dataset, pairs: list[tuple[str, str]],
         if uncertainty is not None and variant == "full" and mf.size and np.isfinite(rf).all():
             row.update(band_scores(uncertainty, dataset, rf.tolist(), md))
         rows.append(row)
-    columns = ["dataset", "variant", "n_points", *METRIC_COLUMNS, "status", *BAND_COLUMNS, "fluences_J_cm2"]
+    columns = ["dataset", "variant", "geometry", "n_points", *METRIC_COLUMNS, "status", *BAND_COLUMNS, "fluences_J_cm2"]
     return pd.DataFrame(rows, columns=columns)
+
+
+def _geometry_of(depths: xr.Dataset, dataset: str, variant: str) -> str:
+    """What a (dataset, variant) row scores: ``prediction: column`` (converged, without side walls) or the reading's
+    box as simulated (``reading: 3D box ...``)."""
+    if "variant_kind" not in depths.coords:
+        return ""
+    geometry = depths["geometry"].sel(dataset=dataset, variant=variant).values
+    shown = sorted({str(g) for g in geometry.ravel() if str(g)})
+    return f"{depths['variant_kind'].sel(variant=variant).item()}: {'; '.join(shown)}"

@@ -191,19 +191,25 @@ def snapshot_figure(run: xr.Dataset, max_temperature: float | None = None):
 
 
 def load_spacing(run: xr.Dataset) -> float:
-    """Particle spacing [m] of a run (from its scene)."""
-    from sphablate.scene import load_yaml
-
-    return float(load_yaml(run.attrs["scene"])["domain"]["spacing_um"]) * 1e-6
+    """Particle spacing [m] a run simulated (its ``spacing_um_simulated``: ``spacing_um: auto`` resolved)."""
+    return float(run.attrs["spacing_um_simulated"]) * 1e-6
 
 
 def _label_of(depths, dataset) -> str:
     return str(depths["title"].sel(dataset=dataset).values)
 
 
+def _spacings_text(spacing_um) -> str:
+    """'0.025 µm' or '0.0125-0.05 µm' of the spacings of a curve's points."""
+    values = sorted({float(x) for x in np.asarray(spacing_um).ravel() if np.isfinite(x)})
+    if not values:
+        return "spacing unknown"
+    return f"{values[0]:g} µm" if len(values) == 1 else f"{values[0]:g}-{values[-1]:g} µm"
+
+
 def _draw_band(ax, uncertainty: xr.Dataset, dataset: str, color) -> bool:
-    """The median and 5-95 % band of the input uncertainty of one dataset (False: nothing to draw), and in
-    the column geometry the band's nominal run (x), so that its offset from the study's curve shows."""
+    """The 5-95 % band of the input uncertainty of one dataset (False: nothing to draw): every sample is the
+    prediction's column at the spacing the nominal prediction converged at, so band and curve are one quantity."""
     if uncertainty is None or dataset not in uncertainty["dataset"].values:
         return False
     q = uncertainty["ablation_depth_quantile"].sel(dataset=dataset)
@@ -212,31 +218,33 @@ def _draw_band(ax, uncertainty: xr.Dataset, dataset: str, color) -> bool:
         return False
     f = q["fluence"].values[ok]
     n = int((uncertainty["design"].values == "band").sum())
-    where = "1D column" if uncertainty.attrs.get("geometry") == "column" else "study geometry"
     ax.fill_between(f, q.sel(quantile=0.05).values[ok], q.sel(quantile=0.95).values[ok], color=color, alpha=0.16,
-                    lw=0, label=f"  input uncertainty: 5-95 % band ({n} samples, {where})")
-    ax.plot(f, q.sel(quantile=0.5).values[ok], color=color, lw=1.0, ls=(0, (5, 2, 1, 2)), label="  median of the band")
-    if uncertainty.attrs.get("geometry") == "column":  # the band's own deterministic run: where the study
-        # keeps the 3D box (10, 35 ns) the column is deeper, and the band belongs to the column
-        nominal = uncertainty["ablation_depth_nominal"].sel(dataset=dataset).values[ok]
-        ax.plot(f, nominal, color=color, lw=0.8, ls="none", marker="x", ms=5,
-                label="  nominal inputs in the 1D column (the band's deterministic run)")
+                    lw=0, label=f"5-95 % band of the unknown inputs ({n} samples)")
     return True
+
+
+def _prediction_label(variant: str, lasers: str, spacing_um) -> str:
+    what = "prediction" if variant == "full" else f"prediction, {variant.replace('_', ' ')}"
+    return f"{what} ({lasers}; {_spacings_text(spacing_um)}) ± discretisation error"
+
+
+def _in_words(text: str) -> str:
+    """Units as the figures write them (µm)."""
+    return text.replace(" um", " µm")
 
 
 def depth_figure(depths: xr.Dataset, datasets: list[str], title: str = "", figure_name: str = "",
                  show_components: bool = True, uncertainty: xr.Dataset | None = None):
-    """Figs 7-10: simulated ablation depth vs fluence with the measured points of each dataset.
+    """Figs 7-10: the predicted ablation depth vs fluence with the measured points of each dataset.
 
-    Simulations of datasets that share their runs (same laser) are drawn once; a depth the
-    bottom of the box capped (``depth_limited_by_box``) is marked as a lower bound; where the cube
-    has ``ablation_depth_converged`` (the convergence section), the depth at zero spacing is drawn
-    beside the study-resolution curve with its discretisation error as error bars; with
-    ``uncertainty`` (the study's ``uncertainty.nc``) the median and 5-95 % band of the inputs the
-    paper does not give are drawn beside the deterministic curve.
-    Measured points are drawn with their error bars (triangles: single pulse,
-    squares: multi-pulse average); a dataset without points gets a visible
-    note instead; synthetic points are labelled as such.
+    One quantity per drawn element, named in the legend: the prediction of each variant (``variant_kind``
+    prediction: the converged crater-centre depth, error bars its discretisation error, an open marker where
+    its refinement did not converge), the 5-95 % band of the unknown inputs (``uncertainty``, computed in the
+    same columns at the same spacings), and each reading as its own dashed curve (the paper's 4.8 µm box with
+    cold sides). Simulations of datasets that share their runs (same laser) are drawn once; a depth the bottom
+    of the box capped (``depth_limited_by_box``) is marked as a lower bound. Measured points are drawn with
+    their error bars (triangles: single pulse, squares: multi-pulse average); a dataset without points gets a
+    visible note instead; synthetic points are labelled as such.
 
     Parameters
     ----------
@@ -245,21 +253,23 @@ def depth_figure(depths: xr.Dataset, datasets: list[str], title: str = "", figur
     datasets : list of str
         Dataset ids drawn on this figure.
     title : str
-        Figure title (the laser is appended).
+        Figure title.
     figure_name : str
         e.g. ``fig07`` (prefixes the title).
     show_components : bool
-        Also draw the phase-explosion part of the full model's depth (dotted).
+        Also draw the phase-explosion part of the full prediction (dotted).
     uncertainty : xarray.Dataset, optional
         The study's ``uncertainty.nc`` (:func:`sphablate.study.uncertainty.collect_uncertainty`).
     """
+    kinds = dict(zip(depths["variant"].values.tolist(), depths["variant_kind"].values.tolist()))
     with plt.rc_context(STYLE):
-        fig, ax = plt.subplots(figsize=(6.8, 4.6))
+        fig, ax = plt.subplots(figsize=(7.2, 5.0))
         drawn_runs: list = []
         capped_drawn = False
         notes, extra = [], iter(_EXTRA_COLOURS)
-        f_max = 0.0
+        f_max, d_max = 0.0, 0.0
         bands_drawn: list = []
+        footer = set()
         for dataset in datasets:
             ds = depths.sel(dataset=dataset)
             lasers = f"{float(ds['wavelength_nm']):g} nm, {float(ds['pulse_duration_ns']):g} ns"
@@ -272,48 +282,51 @@ def depth_figure(depths: xr.Dataset, datasets: list[str], title: str = "", figur
                 if runs in drawn_runs:
                     continue
                 drawn_runs.append(runs)
-                style = dict(_VARIANT_STYLES.get(str(variant)) or dict(color=next(extra, "k"), marker="D", ls="-."))
                 f = sim["fluence"].values[ok]
-                f_max = max(f_max, f.max())
-                label = f"SPH model ({lasers})" if variant == "full" else f"SPH model, {variant.replace('_', ' ')}"
+                depth = sim.values[ok]
+                f_max, d_max = max(f_max, f.max()), max(d_max, depth.max())
+                spacing = ds["spacing_um_simulated"].sel(variant=variant).values[ok]
+                if kinds[str(variant)] == "reading":
+                    geometry = _in_words(str(ds["geometry"].sel(variant=variant).values[ok][0]))
+                    name = str(variant).replace("_", " ")
+                    ax.plot(f, depth, color="0.35", lw=1.2, ls="--", marker="x", ms=4.5,
+                            label=f"{name}, as given:\n{geometry}")
+                    footer.add(f"{name}: the scene run as given ({geometry}), its own quantity, not the prediction; "
+                               "no discretisation error estimated")
+                    continue
+                style = dict(_VARIANT_STYLES.get(str(variant)) or dict(color=next(extra, "k"), marker="D", ls="-."))
+                label = _prediction_label(str(variant), lasers, spacing)
                 pe = ds["depth_phase_explosion"].sel(variant=variant).values[ok]
-                # a phase-explosion curve that is zero or equals the whole depth would hide behind the axis
-                # or the depth curve: the legend says so instead of showing an entry with nothing visible
                 draw_pe = False
                 if show_components and variant == "full":
                     # within 1 % of the largest depth the two curves cannot be told apart on the figure
-                    visible = 0.01 * max(float(np.max(sim.values[ok])), 1e-300)
-                    evaporated = sim.values[ok] - pe
+                    visible = 0.01 * max(float(np.max(depth)), 1e-300)
+                    evaporated = depth - pe
                     if np.all(pe == 0):
-                        label += ": no phase explosion (all by evaporation)"
-                    elif np.all(pe <= visible):
-                        label += ": phase explosion < 1 % of the largest depth"
-                    elif np.all(evaporated == 0):
-                        label += ": all by phase explosion"
+                        label += "; all by evaporation"
                     elif np.all(evaporated <= visible):
-                        label += ": by phase explosion (evaporation < 1 % of the largest depth)"
-                    else:
+                        label += "; all by phase explosion"
+                    elif not np.all(pe <= visible):
                         draw_pe = True
-                ax.plot(f, sim.values[ok], ms=4.5, lw=1.5, label=label, **style)
-                capped = ds["depth_limited_by_box"].sel(variant=variant).values[ok] > 0 \
-                    if "depth_limited_by_box" in ds else np.zeros(ok.sum(), bool)
+                error = ds["discretisation_error"].sel(variant=variant).values[ok]
+                converged = ds["converged"].sel(variant=variant).values[ok] > 0
+                ax.errorbar(f, depth, yerr=np.where(np.isfinite(error), error, 0.0), ms=4.5, lw=1.5, capsize=2.5,
+                            label=label, **style)
+                if (~converged).any():
+                    ax.plot(f[~converged], depth[~converged], ls="none", marker="o", ms=9, mfc="none",
+                            mec="darkred", label="not converged at the finest spacing (0.00625 µm)")
+                capped = ds["depth_limited_by_box"].sel(variant=variant).values[ok] > 0
                 if capped.any():  # the box, not the model, set these depths: lower bounds
-                    ax.plot(f[capped], sim.values[ok][capped], ls="none", marker=r"$\Uparrow$", ms=13,
-                            color="darkred", label=None if capped_drawn else "capped by the box bottom (a lower bound)")
+                    ax.plot(f[capped], depth[capped], ls="none", marker=r"$\Uparrow$", ms=13, color="darkred",
+                            label=None if capped_drawn else "capped by the column bottom (a lower bound)")
                     capped_drawn = True
                 if draw_pe:
-                    ax.plot(f, pe, color=style["color"], lw=0.9, ls=":", label="  of which phase explosion")
-                if "ablation_depth_converged" in ds:
-                    best = ds["ablation_depth_converged"].sel(variant=variant).values[ok]
-                    err = ds["discretisation_error"].sel(variant=variant).values[ok]
-                    has = np.isfinite(best)
-                    if has.any():  # the depth at zero spacing, with its discretisation error
-                        ax.errorbar(f[has], best[has], yerr=np.where(np.isfinite(err[has]), err[has], 0.0),
-                                    color=style["color"], marker=style.get("marker", "o"), mfc="white", ms=5, lw=1.0,
-                                    ls="--", capsize=3, label="  converged (spacing -> 0) +/- discretisation error")
+                    ax.plot(f, pe, color=style["color"], lw=0.9, ls=":", label="of which phase explosion")
                 if variant == "full" and runs not in bands_drawn and _draw_band(ax, uncertainty, dataset,
                                                                                   style["color"]):
                     bands_drawn.append(runs)
+                    q = uncertainty["ablation_depth_quantile"].sel(dataset=dataset, quantile=0.95).values
+                    d_max = max(d_max, float(np.nanmax(q)))
             mf = ds["measured_fluence"].values
             keep = np.isfinite(mf)
             status = str(ds["points_status"].values)
@@ -329,22 +342,29 @@ def depth_figure(depths: xr.Dataset, datasets: list[str], title: str = "", figur
                             mfc="white" if mode == "multi" else "k", mec="k", ecolor="0.3", capsize=2,
                             ls="none", label=label)
                 f_max = max(f_max, mf[keep].max())
+                d_max = max(d_max, float(np.nanmax(md)))
             else:
-                notes.append(f"{dataset}: {NO_POINTS_NOTE}")
+                notes.append(f"{name}: {NO_POINTS_NOTE}")
         ax.set_xlabel(r"Fluence (J/cm$^2$)")
-        ax.set_ylabel(r"Ablation depth ($\mu$m)")
+        ax.set_ylabel("Ablation depth (µm)")
         ax.set_xlim(0, f_max * 1.05 if f_max > 0 else 1)
-        ax.set_ylim(bottom=0)
+        # head room above the curves and the band for the legend inside the axes
+        ax.set_ylim(0, d_max * 1.75 if d_max > 0 else 1)
         heading = f"Fig. {int(figure_name[3:5])}: " if figure_name[:3] == "fig" and figure_name[3:5].isdigit() else ""
         ax.set_title(heading + (title or ", ".join(datasets)), fontsize=10.5)
-        ax.legend(loc="upper left", frameon=True)
-        footer = -0.02
+        handles, labels = ax.get_legend_handles_labels()
+        unique = dict(zip(labels, handles))  # each entry once (datasets of one laser share their runs)
+        priority = ("prediction", "of which", "not converged", "capped", "5-95", "measured", "SYNTHETIC")
+        order = sorted(unique, key=lambda label: next((i for i, p in enumerate(priority) if label.startswith(p)),
+                                                      len(priority)))
+        ax.legend([unique[k] for k in order], order, loc="upper left", frameon=True, framealpha=0.92, fontsize=7.5)
+        lines = []
         if notes:
-            # below the axes, so the note never hides a simulated point
-            fig.text(0.5, -0.02, "\n".join(notes), ha="center", va="top", fontsize=9, color="darkred",
-                     bbox=dict(boxstyle="round,pad=0.4", fc="#fff4f0", ec="darkred", lw=0.8))
-            footer = -0.07 - 0.035 * len(notes)
+            lines += notes
         study = depths.attrs.get("study", "")
-        fig.text(0.01, footer, f"study: {study}; resolution: {depths.attrs.get('resolution', '')}",
-                 fontsize=7.5, color="0.35", ha="left", va="top")
+        text = (f"Study {study}. The prediction is the crater-centre depth of a flat spot: a 1D column with no cold "
+                "side wall, refined until the finest two spacings agree within 2 %; its error bar is their difference. "
+                "The band's samples are the same columns at the same spacings.")
+        fig.text(0.01, -0.02, "\n".join([*lines, text, *sorted(footer)]), fontsize=7.5, color="0.3", ha="left",
+                 va="top", wrap=True)
     return fig

@@ -48,9 +48,10 @@ def column_depths(cols, spacing, nz, state, mfrac, top):
 
 
 @njit(cache=True)
-def axis_surface(cols, cfg, p, particles, fields, columns):
-    """(temperature [K], reflectivity) of the surface of the columns ``cols``, each a mean over them;
-    the temperature as the surface physics takes it (``numerics.surface_temperature``)."""
+def axis_surface(cols, entries, cfg, p, particles, fields, columns):
+    """(temperature [K], reflectivity) of the surface of the columns ``cols`` (at ``entries`` among the irradiated
+    columns), each a mean over them; the temperature as the surface physics takes it
+    (``numerics.surface_temperature``, ``numerics.phase_explosion_front``)."""
     nz = cfg.nz
     last = nz - cfg.boundary_layers
     T_sum = 0.0
@@ -59,6 +60,8 @@ def axis_surface(cols, cfg, p, particles, fields, columns):
         t = columns.top[cols[a]]
         Ts = surface_temperature(cols[a] * nz + min(t, nz - 1), t + 1 < last, cfg, p, particles.mfrac,
                                  particles.state, fields.T)
+        if cfg.held_front and columns.front[entries[a]]:
+            Ts = p.phase_explosion_fraction * p.critical_temperature
         T_sum += Ts
         R_sum += surface_reflectivity(Ts, cfg, p)
     return T_sum / cols.size, R_sum / cols.size

@@ -10,9 +10,11 @@ Four reductions, each recorded with its reason in the output attributes:
   recession is bounded by energy: at most (1 - R_min) N F0 / (rho_0 e_min) (N pulses of peak fluence F0), with e_min
   the least specific energy that removes material (h(0.91 T_c) by phase explosion,
   h(T_m) + L_v by evaporation);
-- **dimension** (``dimension: auto`` only): when LATERAL_REACH diffusion lengths are
+- **dimension** (``dimension: auto`` only, flat beam): when LATERAL_REACH diffusion lengths are
   shorter than the distance from the axis to the cold side layers, the sides cannot
-  influence the axis and a 1D column gives the axis depth; otherwise 3D is kept;
+  influence the axis and a 1D column gives the axis depth; otherwise 3D is kept, and the run
+  says by how much the sides moved the axis depth (:func:`auto_dimension`: the 1D column is run
+  first; where its surface reaches 0.8 T_c the diffusion length is the near-critical layer's);
 - **crater columns** (a gaussian or top_hat spot, dimension 3 or auto): when the lateral diffusion
   length is short against the length over which the fluence changes (:func:`crater_columns`),
   each radius is an independent 1D column at its local fluence F(r) (:mod:`.crater`).
@@ -75,8 +77,58 @@ def max_recession(scene, material, solid_reflectivity):
     return absorbed / (float(material.density(300.0)) * min(costs))
 
 
-def plan(scene, material, solid_reflectivity):
-    """The reduction of a scene (with ``numerics.reduce: false``: the box as given, 3D for auto)."""
+def near_critical_diffusivity(material, lattice_density=False):
+    """Largest thermal diffusivity [m2/s] of the near-critical layer, between the dielectric onset (0.8 T_c) and
+    0.91 T_c, as the conduction sums see it: k (rho0 / rho)^2 / (rho0 c_p) with the temperature density
+    (``physics.density_in_conduction``, Eq. 8; k / (rho0 c_p) with the lattice density). With the paper's
+    k = 2000 W/(m K) this is 10-100 times the metal's (:func:`max_diffusivity`); 0 without the dielectric
+    transition."""
+    onset, top = material.dielectric_onset_temperature, material.phase_explosion_temperature
+    if not material.params.dielectric_switch:
+        return 0.0
+    T = np.linspace(onset, top, 400)
+    rho0 = float(material.density(300.0))
+    ratio = 1.0 if lattice_density else rho0 / material.density(T)
+    return float(np.max(material.conductivity(T) * ratio**2 / (rho0 * material.effective_heat_capacity(T))))
+
+
+def axis_to_sides_um(scene):
+    """Distance [um] from the beam axis to the cold side layers of a 3D box."""
+    dom = scene.data["domain"]
+    dx = dom["spacing_um"]
+    return (round(dom["size_um"][0] / dx) - 2 * dom["boundary_layers"]) / 2 * dx
+
+
+def auto_dimension(scene, material, peak_surface_temperature):
+    """(dimension, reason) of a flat-beam ``dimension: auto`` box: 1 when its cold sides cannot reach the axis,
+    else 3.
+
+    The sides cannot reach the axis when LATERAL_REACH diffusion lengths L = sqrt(a t_end) stay short of them,
+    with a the metal's diffusivity (:func:`max_diffusivity`) or, where the surface reached the dielectric onset
+    (``peak_surface_temperature`` [K] of the 1D column), the near-critical layer's
+    (:func:`near_critical_diffusivity`): above 0.8 T_c that layer conducts with k = 2000 W/(m K), ten to a
+    hundred times the metal, and carries the absorbed energy sideways.
+    """
+    lattice = scene.get("physics.density_in_conduction") == "lattice"
+    a, what = max_diffusivity(material), "the metal's"
+    if peak_surface_temperature >= material.dielectric_onset_temperature:
+        a_nc = near_critical_diffusivity(material, lattice)
+        if a_nc > a:
+            a, what = a_nc, (f"the near-critical layer's (the surface reached {peak_surface_temperature:.0f} K "
+                             f">= 0.8 T_c, where k = {material.params.dielectric_conductivity:g} W/(m K))")
+    reach = LATERAL_REACH * math.sqrt(a * scene.end_time_s) * 1e6
+    to_sides = axis_to_sides_um(scene)
+    lengths = f"{LATERAL_REACH:g} diffusion lengths with {what} diffusivity {a:.3g} m2/s ({reach:.2f} um)"
+    if reach < to_sides:
+        return 1, f"1D column: {lengths} < {to_sides:.2f} um from the axis to the cold sides"
+    return 3, f"3D kept: {lengths} >= {to_sides:.2f} um from the axis to the cold sides"
+
+
+def plan(scene, material, solid_reflectivity, auto=None):
+    """The reduction of a scene (with ``numerics.reduce: false``: the box as given, 3D for auto).
+
+    ``auto`` is the (dimension, reason) that ``dimension: auto`` stands for (:func:`auto_dimension`; default 3D,
+    and always 3D for a round spot, which varies across the box)."""
     d = scene.data
     dom = d["domain"]
     size = list(dom["size_um"])
@@ -89,14 +141,10 @@ def plan(scene, material, solid_reflectivity):
     if dom["dimension"] == "auto" and d["laser"]["spatial_profile"] != "flat":
         reasons.append(f"3D kept: a {d['laser']['spatial_profile']} spot varies across the box")
     elif dom["dimension"] == "auto":
-        to_sides = (round(size[0] / dx) - 2 * layers) / 2 * dx  # axis to the cold side layers, um
-        if LATERAL_REACH * L < to_sides:
-            dimension, size = 1, [size[-1]]
-            reasons.append(f"1D column: {LATERAL_REACH:g} diffusion lengths ({LATERAL_REACH * L:.2f} um) "
-                           f"< {to_sides:.2f} um from the axis to the cold sides")
-        else:
-            reasons.append(f"3D kept: {LATERAL_REACH:g} diffusion lengths ({LATERAL_REACH * L:.2f} um) "
-                           f">= {to_sides:.2f} um from the axis to the cold sides")
+        dimension, reason = auto or (3, "3D kept (dimension auto)")
+        reasons.append(reason)
+        if dimension == 1:
+            size = [size[-1]]
     recession = max_recession(scene, material, solid_reflectivity) * 1e6
     probe = max(d["output"]["probe_depths_um"], default=0.0)
     reach_layers = math.ceil(2.0 * dom["smoothing_length_ratio"])

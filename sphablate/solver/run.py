@@ -45,6 +45,13 @@ def scene_material(scene):
     )
 
 
+def solid_reflectivity(scene, material):
+    """The solid reflectivity [1] of a scene: ``laser.solid_reflectivity``, or where that is null the material's
+    value at the scene's wavelength."""
+    given = scene.get("laser.solid_reflectivity")
+    return float(material.solid_reflectivity(scene.get("laser.wavelength_nm") * 1e-9) if given is None else given)
+
+
 class Run:
     """The mutable state of one simulation of a :class:`sphablate.scene.Scene`.
 
@@ -53,7 +60,7 @@ class Run:
     ``cfg`` (:class:`.step.StepConfig`) and ``sweep`` (:class:`.sweep.SweepPlan`).
     """
 
-    def __init__(self, scene, check_memory=True):
+    def __init__(self, scene, check_memory=True, auto=None):
         start = time.perf_counter()
         #: the scene as given (stored with the results) and as simulated (``spacing_um: auto`` resolved)
         self.requested_scene = scene
@@ -64,9 +71,8 @@ class Run:
         self.material = scene_material(scene)
         mat = self.material
         self.wavelength = las["wavelength_nm"] * 1e-9
-        solid_R = las["solid_reflectivity"]
-        self.solid_reflectivity = float(mat.solid_reflectivity(self.wavelength) if solid_R is None else solid_R)
-        self.reduction = reduction.plan(scene, mat, self.solid_reflectivity)
+        self.solid_reflectivity = solid_reflectivity(scene, mat)
+        self.reduction = reduction.plan(scene, mat, self.solid_reflectivity, auto)
         # [m^2/kg] absorption per mass of the ejected droplets, liquid at the phase-explosion temperature
         # (with plume shielding; 0 without)
         droplet_absorption = 0.0
@@ -104,6 +110,7 @@ class Run:
             max_dt_dark=num["max_time_step_between_pulses_s"] or num["max_time_step_s"],
             plume_shielding=phy["plume_shielding"], droplet_absorption=droplet_absorption,
             double_reflection_fraction=scene.double_reflection_fraction,
+            held_front=num["phase_explosion_front"] == "held",
         )
         # with a d-dimensional measure the particle mass is per unit of the missing lateral extent
         self.cfg = self.cfg._replace(m0=rho0 * lat.particle_measure)
@@ -205,8 +212,8 @@ class Run:
     def axis_surface(self):
         """(temperature [K], reflectivity) of the surface on the beam axis (means over the axis columns), the
         temperature as the surface physics takes it (``numerics.surface_temperature``)."""
-        return diagnostics.axis_surface(self.lattice.axis_columns, self.cfg, self.material.params, self.particles,
-                                        self.fields, self.columns)
+        return diagnostics.axis_surface(self.lattice.axis_columns, self._axis_entries, self.cfg, self.material.params,
+                                        self.particles, self.fields, self.columns)
 
     def probe_layers(self, depths_m):
         """Layer index of the particles whose layer starts at each initial depth [m] (clipped to the box)."""
@@ -321,6 +328,48 @@ def simulate(scene, progress=None, check_memory=True):
     the box (after it); the output's ``warnings`` attribute lists them.
     """
     laser, domain = scene.data["laser"], scene.data["domain"]
+    if domain["dimension"] == "auto" and laser["spatial_profile"] == "flat" and scene.get("numerics.reduce"):
+        return _simulate_auto(scene, progress, check_memory)
+    return _simulate_box(scene, progress, check_memory)
+
+
+#: the relative change of the axis depth by the cold sides of a ``dimension: auto`` box above which the run says so
+SIDE_EFFECT_NOTE = 0.01
+
+
+def _simulate_auto(scene, progress, check_memory):
+    """A flat beam on a ``dimension: auto`` box: the 1D column first; it is the answer where the box's cold sides
+    cannot reach the axis (:func:`.reduction.auto_dimension`), else the 3D box, with a warning that says how much
+    its sides moved the axis depth from the column's."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", SphablateWarning)
+        column = _simulate_box(scene, progress, check_memory, auto=(1, "1D column"))
+    resolved = scene.resolved()[0]
+    dimension, reason = reduction.auto_dimension(resolved, scene_material(resolved),
+                                                 float(column["peak_surface_temperature"]))
+    if dimension == 1:
+        for item in caught:
+            warnings.warn(item.message, item.category, stacklevel=3)
+        column.attrs["reduction"] = "; ".join([reason, *column.attrs["reduction"].split("; ")[1:]])
+        return column
+    ds = _simulate_box(scene, progress, check_memory, auto=(3, reason))
+    box_um, column_um = float(ds["ablation_depth"]) * 1e6, float(column["ablation_depth"]) * 1e6
+    change = (box_um - column_um) / column_um if column_um > 0 else 0.0
+    if abs(change) > SIDE_EFFECT_NOTE:
+        note = (f"the cold sides of this box reach the axis ({reason}): its axis depth {box_um:.3f} um is "
+                f"{change:+.0%} from the {column_um:.3f} um of a 1D column without sides. This is the depth of "
+                "this box, not of a flat spot wider than it; for that use domain.dimension 1 or `sphablate "
+                "predict`")
+        warnings.warn(note, SphablateWarning, stacklevel=3)
+        ds.attrs["warnings"] = "\n".join(filter(None, [ds.attrs["warnings"], note]))
+    ds.attrs["column_ablation_depth_um"] = column_um
+    return ds
+
+
+def _simulate_box(scene, progress, check_memory, auto=None):
+    """:func:`simulate` of the scene's box (``auto``: what ``dimension: auto`` stands for, see
+    :func:`.reduction.plan`), or of its crater."""
+    laser, domain = scene.data["laser"], scene.data["domain"]
     round_spot = laser["spatial_profile"] != "flat" and domain["dimension"] in (3, "auto")
     model, crater_reason = scene.get("numerics.crater_model"), ""
     if round_spot and model == "auto" and scene.get("numerics.reduce"):
@@ -338,7 +387,7 @@ def simulate(scene, progress=None, check_memory=True):
     notes = [note for note in notes if note]
     for note in notes:
         warnings.warn(note, SphablateWarning, stacklevel=2)
-    run = Run(scene, check_memory)
+    run = Run(scene, check_memory, auto)
     end = scene.end_time_s
     probes = np.asarray(scene.get("output.probe_depths_um"), dtype=float) * 1e-6
     marks = pulse_marks(scene)

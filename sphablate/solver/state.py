@@ -88,6 +88,7 @@ Columns = _bundle("Columns", "The surface of each irradiated column and its per-
     "plume_temperature": "(n_cols,) temperature of the vapour [K] (0 while there is none)",
     "plume_droplets": "(n_cols,) mass ejected by phase explosion above the column per area [kg/m^2]",
     "plume_heat": "(n_cols,) laser energy the vapour absorbed in the step per area [J/m^2]",
+    "front": "(n_cols,) 1 while the column's phase-explosion front runs (phase_explosion_front: held) [int64]",
 })
 
 ColumnPartials = _bundle(
@@ -153,7 +154,7 @@ def new_columns(number, n_lattice_columns, ambient, max_shares=3, beam=None):
                    dm=np.zeros(n), beam=np.ones(n) if beam is None else np.asarray(beam, dtype=float),
                    transmission=np.ones(n), vapour_share=np.zeros(n), plume_atoms=np.zeros(n),
                    plume_energy=np.zeros(n), plume_thickness=np.zeros(n), plume_temperature=np.zeros(n),
-                   plume_droplets=np.zeros(n), plume_heat=np.zeros(n))
+                   plume_droplets=np.zeros(n), plume_heat=np.zeros(n), front=np.zeros(n, dtype=np.int64))
 
 
 def new_partials(n_lattice_columns):

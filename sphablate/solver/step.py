@@ -17,7 +17,11 @@ One step from t to t + dt (Zhong et al. 2024, Secs 3.1-3.4):
    column's top spacing: with the voxel rule (paper Fig. 2) a particle of mass
    fraction f absorbs the fraction f and the one below it 1 - f (linear absorption
    over one spacing of material); with the divergence rule (Eq. 13) it is shared
-   equally by the column's particles whose div r < 0.8 d (2.4 in 3D).
+   equally by the column's particles whose div r < 0.8 d (2.4 in 3D). With
+   ``phase_explosion_front: held``, T_s is 0.91 T_c in a column from an ejection on, for as long as
+   the light would still drive a surface at 0.91 T_c (its net flux (1 - R) I - L_v mdot - q_loss
+   there is positive): the removal front's temperature, not the mean of the particle the last
+   ejection exposed.
 4. dt = min(max step, |dT| limit, diffusion limit m_i c_p,i / sum_j c_ij (the
    bound under which the explicit update keeps the maximum principle), mass-loss
    limit f_max m_0 / (mdot A), time left to the next output). The sums c_ij are
@@ -67,7 +71,7 @@ StepConfig = namedtuple(
         "duration", "fresnel", "evaporation", "phase_explosion", "heat_loss", "lattice_density", "voxel",
         "max_dt", "max_dT", "max_mass_fraction", "rho0", "m0", "measure", "area", "divergence_threshold",
         "interval_pairs", "beer_lambert", "mirror_surface", "spacing", "extrapolated_surface", "pulses", "period",
-        "max_dt_dark", "plume_shielding", "droplet_absorption", "double_reflection_fraction",
+        "max_dt_dark", "plume_shielding", "droplet_absorption", "double_reflection_fraction", "held_front",
     ],
 )
 
@@ -250,6 +254,18 @@ def face_temperature(T_top, T_below, f, p):
 
 
 @njit(cache=True)
+def net_surface_flux(Ts, incident, cfg, p):
+    """Net flux [W/m2] into a surface at T_s [K] under the incident intensity [W/m2] that reaches it:
+    (1 - R(T_s)) incident - L_v mdot(T_s) - q_loss(T_s), each term as the step takes it."""
+    q = (1.0 - surface_reflectivity(Ts, cfg, p)) * incident
+    if cfg.evaporation and Ts >= p.melting_point:
+        q -= p.latent_heat_vaporisation * evaporation_flux(Ts, p)
+    if cfg.heat_loss:
+        q -= heat_loss_flux(Ts, p)
+    return q
+
+
+@njit(cache=True)
 def surface_reflectivity(Ts, cfg, p):
     """Reflectivity [1] of the surface at T_s [K]: R(T_s) of the smooth surface (:func:`~sphablate.physics.optics.
     reflectivity`), raised by the reflections between the asperities of a rough one
@@ -276,6 +292,7 @@ def surface_rates(t, cfg, p, particles, fields, stencil, columns):
     col_idx = columns.share_index
     col_share = columns.share
     col_Tr = columns.transmission
+    col_front = columns.front
     nz = cfg.nz
     last = nz - cfg.boundary_layers
     I_t = train_intensity(t, cfg.fluence, cfg.duration, cfg.pulses, cfg.period)
@@ -286,6 +303,12 @@ def surface_rates(t, cfg, p, particles, fields, stencil, columns):
             continue
         i = c * nz + top[c]
         Ts = surface_temperature(i, top[c] + 1 < last, cfg, p, particles.mfrac, particles.state, T)
+        if cfg.held_front and col_front[a]:
+            T_pe = p.phase_explosion_fraction * p.critical_temperature
+            if net_surface_flux(T_pe, col_Tr[a] * I_t * col_beam[a], cfg, p) > 0.0:
+                Ts = T_pe
+            else:
+                col_front[a] = 0  # the light no longer holds the surface at 0.91 T_c: the front stops
         col_R[a] = surface_reflectivity(Ts, cfg, p)
         col_mdot[a] = evaporation_flux(Ts, p) if (cfg.evaporation and Ts >= p.melting_point) else 0.0
         col_loss[a] = heat_loss_flux(Ts, p) * cfg.area if cfg.heat_loss else 0.0
@@ -594,7 +617,8 @@ def phase_explosion(t_end, cfg, p, particles, columns, audit):
     """Each column's surface temperature [K] (as ``numerics.surface_temperature`` takes it) into
     columns.peak, then phase explosion: surface
     particles at or above 0.91 T_c are flagged EJECTED at t_end [s] with the Eq. 14 velocity, their
-    enthalpy [J] into audit.ejected, and the particle below becomes the surface."""
+    enthalpy [J] into audit.ejected, and the particle below becomes the surface; with
+    ``phase_explosion_front: held`` the column's front starts (columns.front = 1)."""
     h, mfrac, state = particles.h, particles.mfrac, particles.state
     number, top, peak = columns.number, columns.top, columns.peak
     nz = cfg.nz
@@ -617,6 +641,8 @@ def phase_explosion(t_end, cfg, p, particles, columns, audit):
             particles.t_eject[i] = t_end
             particles.v_eject[i] = ejection_velocity(Ti, p)
             top[c] += 1
+            if cfg.held_front:
+                columns.front[a] = 1
 
 
 @njit(cache=True)

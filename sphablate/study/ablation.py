@@ -46,6 +46,7 @@ from .plan import (
     dataset_scene,
     fluence_grid,
     make_plan,
+    model_names,
     validated_scene,
 )
 
@@ -53,7 +54,7 @@ __all__ = [
     "ablation_fluences", "make_ablation_plan",
     "DEFAULT_CLAIMS", "ClaimResult", "claims", "depth_changes", "intensity_GW_cm2", "linear_fit",
     "mechanism_table", "onset", "onset_table", "overall_ranking", "sensitivity", "shared_with",
-    "check_c5", "check_c6", "check_c7", "OMISSIONS", "omission_effects",
+    "check_c5", "check_c6", "check_c7", "OMISSIONS", "omission_effects", "SCORECARD_READINGS", "scorecard",
 ]
 
 # --------------------------------------------------------------------------
@@ -105,7 +106,8 @@ def ablation_fluences(card: Card, n: int, measured=(), include_measured: bool = 
 def make_ablation_plan(config: dict, plan: Plan | None = None, basedir: str | Path = ".") -> Plan | None:
     """Expand the ``ablation:`` section of a study config into a :class:`Plan` of its own.
 
-    Every selected variant (``ablation.variants``, names from ``variants:``) runs on every
+    Every selected variant (``ablation.variants``, names from ``variants:``, each a prediction, or from
+    ``readings:``, run as given) runs on every
     selected dataset (``ablation.datasets``: ``all`` or ids) at ``ablation.fluence_points``
     fluences over the card's range, plus ``ablation.extra_fluences[<dataset>]`` and (with
     ``include_measured_fluences``) the measured ones. Scenes merge exactly as in
@@ -144,12 +146,12 @@ def make_ablation_plan(config: dict, plan: Plan | None = None, basedir: str | Pa
         return None
     plan = plan or make_plan(config, basedir)
     all_cards = load_cards(Path(basedir) / config["datasets_dir"])
-    variants_cfg = config["variants"]
-    names = list(section.get("variants") or list(variants_cfg))
-    unknown = [v for v in names if v not in variants_cfg]
+    known = model_names(config)
+    names = list(section.get("variants") or list(config["variants"]))
+    unknown = [v for v in names if v not in known]
     if unknown:
-        raise StudyError(f"ablation.variants: unknown variant(s) {', '.join(unknown)} "
-                         f"(variants: {', '.join(variants_cfg)})")
+        raise StudyError(f"ablation.variants: unknown variant(s) or reading(s) {', '.join(unknown)} "
+                         f"(variants and readings: {', '.join(known)})")
     if "full" not in names:
         raise StudyError("ablation.variants must include 'full' (every change is measured against it)")
     names = ["full", *[v for v in names if v != "full"]]
@@ -179,7 +181,8 @@ def make_ablation_plan(config: dict, plan: Plan | None = None, basedir: str | Pa
                                  include_measured, extra.get(dataset, ()))
         for variant in names:
             pairs.append((dataset, variant))
-            scene_v = _normalised_scene(_merge(base, _undot(variants_cfg[variant] or {})), material_cache)
+            kind, overrides = known[variant]
+            scene_v = _normalised_scene(_merge(base, _undot(overrides)), material_cache)
             # validated once per (dataset, variant): the fluences differ only in laser.fluence_J_cm2
             # (positive floats from the grid), and a validation costs a material load
             valid, dimension = validated_scene(_merge(scene_v, {"laser": {"fluence_J_cm2": grid[0]}}),
@@ -188,7 +191,7 @@ def make_ablation_plan(config: dict, plan: Plan | None = None, basedir: str | Pa
                 data = _merge(valid, {"laser": {"fluence_J_cm2": float(fluence)}})
                 key = runs.add(condition, variant, fluence, data,
                                f"ablation: dataset {dataset}, variant {variant}, {fluence:g} J/cm2",
-                               validated=(data, dimension), share=True)
+                               validated=(data, dimension), share=True, kind=kind)
                 used.add(key)
                 entries.append({"dataset": dataset, "variant": variant, "fluence": fluence, "run": key})
     kept = {key: run for key, run in runs.runs.items() if key in used}
@@ -763,6 +766,31 @@ def claims(depths: xr.Dataset, settings: dict | None = None) -> dict:
                       c6["tolerance"]),
         "C7": check_c7(depths, c7["dataset"], c7["variant"], c7["fluence_range_J_cm2"], c7["min_r2"]),
     }
+
+
+#: the readings the scorecard sets side by side: the prediction (variant full) and the paper's literal box
+SCORECARD_READINGS = {"full": "prediction (converged, 1D column without side walls)",
+                      "paper_box": "the paper's 4.8 um box with cold sides, 0.2 um, its rule"}
+
+
+def scorecard(depths: xr.Dataset, settings: dict | None = None, readings: dict | None = None) -> pd.DataFrame:
+    """The claims C5-C7 on each reading's runs side by side (one row per claim and reading).
+
+    ``readings`` maps a variant of ``depths`` to its description (default :data:`SCORECARD_READINGS`; readings the
+    cube lacks are left out). Columns ``claim``, ``reading``, ``variant``, ``verdict`` (agrees, disagrees,
+    undecided), ``statement`` (the numbers behind it).
+    """
+    readings = readings or SCORECARD_READINGS
+    s = _settings(settings)
+    rows = []
+    for variant, description in readings.items():
+        if variant not in depths["variant"].values:
+            continue
+        results = claims(depths, {claim: {**s[claim], "variant": variant} for claim in ("C5", "C6", "C7")})
+        for name, result in results.items():
+            rows.append({"claim": name, "reading": description, "variant": variant, "verdict": result.verdict,
+                         "statement": result.statement})
+    return pd.DataFrame(rows, columns=["claim", "reading", "variant", "verdict", "statement"])
 
 
 # --------------------------------------------------------------------------

@@ -19,9 +19,10 @@ from sphablate.analysis.metrics import metrics_table
 from sphablate.io import provenance_attrs
 from sphablate.scene import Scene
 
-from .plan import Plan, simulated_fluence
+from .plan import Plan, model_names, simulated_fluence
 
-__all__ = ["COLLECTED", "RUN_ATTRIBUTES", "collect_depths", "depth_cube", "read_runs", "study_metrics"]
+__all__ = ["COLLECTED", "RUN_ATTRIBUTES", "collect_depths", "depth_cube", "geometry_label", "read_runs",
+           "study_metrics"]
 
 #: run-file scalar -> (depths.nc name, factor, units, long name)
 COLLECTED = {
@@ -35,11 +36,17 @@ COLLECTED = {
                              "first falls below 0.99"),
     "shielding_onset_intensity": ("shielding_onset_intensity", 1.0, "W m-2", "incident intensity when the "
                                   "plume's transmission on the beam axis first falls below 0.99"),
+    # predictions only (NaN for readings, which are run at their own spacing as given)
+    "discretisation_error": ("discretisation_error", 1e6, "um", "discretisation error of the predicted depth: the "
+                             "difference between its finest two spacings (NaN: a reading, not estimated)"),
+    "prediction_converged": ("converged", 1.0, "1", "1: the prediction's finest two depths agree within "
+                             "numerics.depth_tolerance and the differences shrink; 0: not; NaN: a reading"),
 }
 
 
 #: run-file attribute -> (units, long name) in depths.nc
 RUN_ATTRIBUTES = {
+    "spacing_um_simulated": ("um", "particle spacing of the run (a prediction: its finest, converged spacing)"),
     "wall_time_s": ("s", "solver wall time of the run"),
     "n_steps": ("1", "time steps of the run"),
     "depth_limited_by_box": ("1", "1: the removal front reached the bottom of the box, the depth is a lower bound"),
@@ -66,11 +73,22 @@ def read_runs(plan: Plan, run_files: dict[tuple, str | Path]) -> dict[tuple, dic
     for key in dict.fromkeys(entry["run"] for entry in plan.entries):
         path = run_files[key]
         with xr.open_dataset(path) as ds:
-            stored = Scene.from_dict(_yaml_scene(ds.attrs["scene"])).data
+            # a prediction stores the scene it was asked for beside the scene of its finest run
+            stored = Scene.from_dict(_yaml_scene(ds.attrs.get("prediction_scene", ds.attrs["scene"]))).data
             if stored != plan.runs[key].scene:
                 raise ValueError(f"{path}: its scene differs from the study's (stale file?)")
             values[key] = {name: _run_value(ds, name) for name in RUN_VALUES}
+            values[key]["geometry"] = ds.attrs.get("prediction_geometry", geometry_label(ds))
     return values
+
+
+def geometry_label(run: xr.Dataset) -> str:
+    """What a reading's run simulated, in words: e.g. ``3D box 4.8 x 4.8 x 10.4 um at 0.2 um, 300 K sides``."""
+    domain = _yaml_scene(run.attrs["scene"])["domain"]
+    size = " x ".join(f"{x:g}" for x in domain["size_um"])
+    sides = ", 300 K sides and bottom" if run.attrs.get("dimension_simulated", 1) > 1 else ", 300 K bottom"
+    dimension = run.attrs.get("dimension_simulated", domain["dimension"])
+    return f"{dimension}D box {size} um at {domain['spacing_um']:g} um{sides}"
 
 
 def collect_depths(plan: Plan, run_files: dict[tuple, str | Path]) -> xr.Dataset:
@@ -104,6 +122,8 @@ def depth_cube(plan: Plan, run_values: dict[tuple, dict[str, float]]) -> xr.Data
     shape = (len(datasets), len(variants), len(fluences))
     values = {name: np.full(shape, np.nan) for name in RUN_VALUES}
     run_label = np.full(shape, "", dtype=object)
+    geometry = np.full(shape, "", dtype=object)
+    kinds = [""] * len(variants)
     for entry in plan.entries:
         key = entry["run"]
         i, j = datasets.index(entry["dataset"]), variants.index(entry["variant"])
@@ -111,6 +131,8 @@ def depth_cube(plan: Plan, run_values: dict[tuple, dict[str, float]]) -> xr.Data
         for name in RUN_VALUES:
             values[name][i, j, k] = run_values[key].get(name, math.nan)
         run_label[i, j, k] = plan.runs[key].path(f"results/{plan.study}")
+        geometry[i, j, k] = run_values[key].get("geometry", "")
+        kinds[j] = plan.runs[key].kind
     dims = ("dataset", "variant", "fluence")
     data = {}
     for name, (new, factor, units, long_name) in COLLECTED.items():
@@ -118,6 +140,8 @@ def depth_cube(plan: Plan, run_values: dict[tuple, dict[str, float]]) -> xr.Data
     for name, (units, long_name) in RUN_ATTRIBUTES.items():
         data[name] = (dims, values[name], {"units": units, "long_name": long_name})
     data["run"] = (dims, run_label.astype(str), {"long_name": "run file (relative to the workflow directory)"})
+    data["geometry"] = (dims, geometry.astype(str), {"long_name": "what was simulated: a prediction's geometry "
+                        "(column: a 1D column without side walls) or a reading's box"})
 
     points = {d: plan.cards[d].points() for d in datasets}
     n_point = max([len(p) for p in points.values()] + [0])
@@ -152,7 +176,9 @@ def depth_cube(plan: Plan, run_values: dict[tuple, dict[str, float]]) -> xr.Data
                                  {"units": "1", "long_name": "number of measured points"})
     coords = {
         "dataset": ("dataset", datasets, {"long_name": "dataset id (the card file name in datasets_dir)"}),
-        "variant": ("variant", variants, {"long_name": "model variant (config variants)"}),
+        "variant": ("variant", variants, {"long_name": "model variant (config variants) or reading (config readings)"}),
+        "variant_kind": ("variant", kinds, {"long_name": "prediction (sphablate predict: converged, the prediction's "
+                         "geometry) or reading (the scene run as given)"}),
         "fluence": ("fluence", np.asarray(fluences, dtype=float), {"units": "J/cm2", "long_name": "laser fluence"}),
         "wavelength_nm": (
             "dataset",
@@ -169,8 +195,7 @@ def depth_cube(plan: Plan, run_values: dict[tuple, dict[str, float]]) -> xr.Data
     attrs = {
         "title": f"sphablate study {plan.study}: ablation depth against fluence",
         "study": plan.study,
-        "variants": "; ".join(f"{v}: {plan.config['variants'][v] or {}}" for v in variants),
-        "resolution": str(plan.config.get("resolution") or {}),
+        "variants": "; ".join(f"{v}: {model_names(plan.config)[v][1]}" for v in variants),
         "note": "NaN where a (dataset, variant, fluence) combination was not simulated; measured "
                 "points are padded with NaN along 'point'. Depths are in um. Open with "
                 "sphablate.io.load_dataset (or xr.load_dataset(...).set_xindex('dataset_label'))",

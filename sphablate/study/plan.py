@@ -10,12 +10,18 @@ Each dataset of the study (by default every card in ``datasets_dir``) is swept
 over ``fluence_points`` fluences evenly spaced across its card's
 ``fluence_range_J_cm2``, plus every fluence that has a measured point, each
 mapped to its run by :func:`simulated_fluence`. Each fluence is run for each
-variant that applies to the dataset. The scene of one run is, merged in this
-order (later wins)::
+variant and reading that applies to the dataset (default: ``full`` and every
+reading). The scene of one run is, merged in this order (later wins)::
 
-    config.scene  <-  card (wavelength, pulse duration, solid_reflectivity)
-                  <-  config.resolution  <-  dataset options.scene
-                  <-  config.variants[variant]  <-  {laser.fluence_J_cm2: F}
+    config.scene  <-  card (wavelength, pulse duration, solid_reflectivity, beam)
+                  <-  dataset options.scene
+                  <-  config.variants[variant] or config.readings[reading]
+                  <-  {laser.fluence_J_cm2: F}
+
+A **variant** is a prediction (:mod:`sphablate.prediction`): the model with the variant's physics and
+material, in the geometry, column depth and converged spacing the prediction chooses (its domain keys
+are not used). A **reading** is a scene run as given, e.g. the paper's literal 4.8 um box with cold
+sides at 0.2 um (``paper_box``): its own curve, never mixed with the prediction.
 
 Runs are named by what they simulate, not by dataset: datasets that share a
 laser (Lutey 515 nm single and multi-pulse) share their runs. A run is
@@ -44,8 +50,8 @@ from sphablate.scene import merge as _merge
 from sphablate.scene import undot as _undot
 
 __all__ = [
-    "EVOLUTION", "FLUENCE_DECIMALS", "Batch", "Plan", "Run", "RunSet", "StudyError", "batches", "condition_id",
-    "dataset_scene",
+    "EVOLUTION", "FLUENCE_DECIMALS", "PREDICTION", "READING", "Batch", "Plan", "Run", "RunSet", "StudyError",
+    "batches", "condition_id", "dataset_scene", "model_names",
     "fluence_grid", "fluence_tag", "make_plan", "parse_fluence_tag", "simulated_fluence",
 ]
 
@@ -160,15 +166,21 @@ def fluence_grid(card: Card, n: int, measured=(), include_measured: bool = True,
 # --------------------------------------------------------------------------
 
 
+#: what a run is: the prediction of its scene (sphablate predict) or its scene run as given (sphablate run)
+PREDICTION, READING = "prediction", "reading"
+
+
 @dataclass(frozen=True)
 class Run:
-    """One simulation: where it goes and its (validated) scene as a nested dict."""
+    """One simulation: where it goes, its (validated) scene as a nested dict and its kind
+    (:data:`PREDICTION`: ``sphablate predict`` of the scene; :data:`READING`: ``sphablate run``)."""
 
     condition: str
     variant: str
     fluence: float
     scene: dict = field(repr=False, hash=False, compare=False)
     dimension: int | str = 3  # 1, 2, 3 or 'auto'
+    kind: str = READING
 
     @property
     def tag(self) -> str:
@@ -283,7 +295,7 @@ def batches(plans, per_group: int = 2) -> list[Batch]:
         for key, run in (plan.runs if plan is not None else {}).items():
             previous = runs.setdefault(key, run)
             owner.setdefault(key, number)
-            if previous.scene != run.scene:
+            if previous.scene != run.scene or previous.kind != run.kind:
                 raise StudyError(f"run {run.path()} has two different scenes in the study's plans")
     per_group = max(1, int(per_group))
     groups: dict = {}
@@ -315,11 +327,11 @@ class RunSet:
 
     def _keep(self, run: Run) -> tuple:
         self.runs.setdefault(run.key, run)
-        self._by_scene.setdefault((run.condition, run.tag, json.dumps(run.scene, sort_keys=True)), run.key)
+        self._by_scene.setdefault((run.condition, run.tag, run.kind, json.dumps(run.scene, sort_keys=True)), run.key)
         return run.key
 
     def add(self, condition: str, variant: str, fluence: float, scene: dict, what: str, *,
-            validated: tuple | None = None, share: bool = False) -> tuple:
+            validated: tuple | None = None, share: bool = False, kind: str = READING) -> tuple:
         """The key of the run of ``scene`` (added unless it exists).
 
         Parameters
@@ -330,7 +342,9 @@ class RunSet:
         what : str
             Names the run in error messages.
         share : bool
-            Reuse an existing run of the same condition, fluence and resolved scene.
+            Reuse an existing run of the same condition, fluence, resolved scene and kind.
+        kind : str
+            :data:`PREDICTION` or :data:`READING`.
 
         Raises
         ------
@@ -338,13 +352,13 @@ class RunSet:
             An invalid scene, or a path taken by a run with a different scene.
         """
         data, dimension = validated or validated_scene(scene, what)
-        run = Run(condition, variant, fluence, data, dimension)
+        run = Run(condition, variant, fluence, data, dimension, kind)
         if share:
-            same = self._by_scene.get((condition, run.tag, json.dumps(data, sort_keys=True)))
+            same = self._by_scene.get((condition, run.tag, kind, json.dumps(data, sort_keys=True)))
             if same is not None:
                 return same
         previous = self.runs.get(run.key)
-        if previous is not None and previous.scene != data:
+        if previous is not None and (previous.scene != data or previous.kind != kind):
             raise StudyError(f"{what}: run {run.path()} would have two different scenes; "
                              "give the dataset its own condition (datasets.options.<id>.scene)")
         return self._keep(run)
@@ -359,12 +373,11 @@ def validated_scene(scene: dict, what: str) -> tuple[dict, int | str]:
     return resolved.data, resolved.get("domain.dimension")
 
 
-def dataset_scene(config: dict, card: Card, dataset: str, *, resolution: bool = True) -> tuple[str, dict]:
+def dataset_scene(config: dict, card: Card, dataset: str) -> tuple[str, dict]:
     """(condition name, base scene) of a dataset: the one merge chain of every sub-study.
 
     ``config.scene`` <- the card's laser (wavelength, pulse duration, solid reflectivity, beam) <-
-    ``config.resolution`` (unless ``resolution`` is False: the speed/accuracy sweep sets the
-    domain itself) <- the dataset's ``datasets.options.<id>.scene``. Variants and fluences go on top.
+    the dataset's ``datasets.options.<id>.scene``. Variants or readings and fluences go on top.
     """
     options = config["datasets"].get("options") or {}
     own_scene = _undot((options.get(dataset) or {}).get("scene") or {})
@@ -373,9 +386,18 @@ def dataset_scene(config: dict, card: Card, dataset: str, *, resolution: bool = 
         laser["solid_reflectivity"] = card.solid_reflectivity
     laser.update(card.beam)
     base = _merge(_undot(config.get("scene") or {}), {"laser": laser})
-    if resolution:
-        base = _merge(base, _undot(config.get("resolution") or {}))
     return condition_id(card, own_scene), _merge(base, own_scene)
+
+
+def model_names(config: dict) -> dict:
+    """Name -> (kind, scene overrides) of every variant (:data:`PREDICTION`) and reading (:data:`READING`)
+    of a config; StudyError when a name is both."""
+    variants, readings = config["variants"], config.get("readings") or {}
+    both = sorted(set(variants) & set(readings))
+    if both:
+        raise StudyError(f"{', '.join(both)}: a name in both variants and readings")
+    return {**{name: (PREDICTION, value or {}) for name, value in variants.items()},
+            **{name: (READING, value or {}) for name, value in readings.items()}}
 
 
 def _check_name(kind: str, name: str) -> None:
@@ -393,12 +415,13 @@ FLUENCE_KEY = "laser.fluence_J_cm2"
 def _check_study_owned_keys(config: dict) -> None:
     """Refuse scene overrides of keys the study sets per run (they would be silently replaced).
 
-    ``scene`` and ``resolution`` may not set the laser's wavelength, pulse duration or fluence;
+    ``scene`` and a reading may not set the laser's wavelength, pulse duration or fluence;
     a variant, a dataset's ``options.scene``, ``speed_accuracy`` scenes and ``stability`` sweep
     scenes may not set the fluence (each has its own fluence list).
     """
-    sections = [("scene", config.get("scene"), (*CARD_KEYS, FLUENCE_KEY)),
-                ("resolution", config.get("resolution"), (*CARD_KEYS, FLUENCE_KEY))]
+    sections = [("scene", config.get("scene"), (*CARD_KEYS, FLUENCE_KEY))]
+    sections += [(f"readings.{name}", value, (*CARD_KEYS, FLUENCE_KEY))
+                 for name, value in (config.get("readings") or {}).items()]
     sections += [(f"variants.{name}", value, (FLUENCE_KEY,)) for name, value in (config.get("variants") or {}).items()]
     sections += [(f"datasets.options.{name}.scene", (value or {}).get("scene"), (FLUENCE_KEY,))
                  for name, value in ((config.get("datasets") or {}).get("options") or {}).items()]
@@ -462,8 +485,8 @@ def make_plan(config: dict, basedir: str | Path = ".") -> Plan:
     all_cards = load_cards(data_dir)
     ids = _selected_ids(config, all_cards)
     cards = {i: all_cards[i] for i in ids}
-    variants_cfg = config["variants"]
-    for name in variants_cfg:
+    names = model_names(config)
+    for name in names:
         _check_name("variant", name)
     options = config["datasets"].get("options") or {}
     unknown = [d for d in options if d not in all_cards]
@@ -481,24 +504,25 @@ def make_plan(config: dict, basedir: str | Path = ".") -> Plan:
         points = card.points()
         grid = fluence_grid(card, opts.get("fluence_points", n_default),
                             points["fluence_J_cm2"].tolist(), include_measured)
-        for variant in opts.get("variants", ["full"]):
-            if variant not in variants_cfg:
-                raise StudyError(f"datasets.options.{dataset}.variants: unknown variant {variant!r} "
-                                 f"(variants: {', '.join(variants_cfg)})")
+        for variant in opts.get("variants", ["full", *(config.get("readings") or {})]):
+            if variant not in names:
+                raise StudyError(f"datasets.options.{dataset}.variants: unknown variant or reading {variant!r} "
+                                 f"(variants and readings: {', '.join(names)})")
             if variant not in used_variants:
                 used_variants.append(variant)
             pairs.append((dataset, variant))
-            scene_v = _merge(base, _undot(variants_cfg[variant] or {}))
+            kind, overrides = names[variant]
+            scene_v = _merge(base, _undot(overrides))
             for fluence in grid:
                 scene = _merge(scene_v, {"laser": {"fluence_J_cm2": fluence}})
                 key = runs.add(condition, variant, fluence, scene,
-                               f"dataset {dataset}, variant {variant}, {fluence:g} J/cm2")
+                               f"dataset {dataset}, variant {variant}, {fluence:g} J/cm2", kind=kind)
                 entries.append({"dataset": dataset, "variant": variant, "fluence": fluence, "run": key})
 
     evo_cfg = config["evolution"]
     evo_laser = {"wavelength_nm": evo_cfg["wavelength_nm"], "pulse_duration_ns": evo_cfg["pulse_duration_ns"],
                  "fluence_J_cm2": simulated_fluence(evo_cfg["fluence_J_cm2"])}
-    evo_res = _undot((config.get("resolution") if evo_cfg.get("resolution") is None else evo_cfg["resolution"]) or {})
+    evo_res = _undot(evo_cfg.get("resolution") or {})
     evo_scene = _merge(_merge(_merge(_undot(config.get("scene") or {}), evo_res), _undot(evo_cfg.get("scene") or {})),
                        {"laser": evo_laser,
                         "output": {"snapshot_times_ns": list(evo_cfg["snapshot_times_ns"]),

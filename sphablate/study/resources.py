@@ -10,10 +10,9 @@ import math
 
 from sphablate.scene import Scene
 
-__all__ = ["EXTRA_STEPS", "JOB_WRAPPER_MB", "PARTICLES_PER_THREAD", "batch_mem_mb", "batch_runtime_min",
-           "batch_threads", "repeated_runtime_min", "run_mem_mb", "run_particles", "run_runtime_min", "run_steps",
-           "run_threads",
-           "simulated_particles"]
+__all__ = ["DIFFUSIVITY_BOUND", "EXTRA_STEPS", "JOB_WRAPPER_MB", "PARTICLES_PER_THREAD", "batch_mem_mb",
+           "batch_runtime_min", "batch_threads", "repeated_runtime_min", "run_mem_mb", "run_particles",
+           "run_runtime_min", "run_scenes", "run_steps", "run_threads", "simulated_particles"]
 
 #: two Snakemake processes wrap each job on a cluster (batch script and job step) [MB]
 JOB_WRAPPER_MB = 500
@@ -64,11 +63,34 @@ def run_threads(scene: dict, max_threads: dict, particles_per_thread: int = PART
     return max(1, min(limit, simulated_particles(scene) // max(1, int(particles_per_thread))))
 
 
+#: thermal diffusivity [m2/s] above the metal's largest (aluminium: 9.7e-5 m2/s at 300 K), for the diffusion limit
+#: of the step at fine spacings
+DIFFUSIVITY_BOUND = 1.0e-4
+
+
 def run_steps(scene: dict) -> int:
-    """Upper estimate of a run's time steps: twice end time / max step, plus :data:`EXTRA_STEPS`."""
+    """Upper estimate of a run's time steps: the larger of twice end time / max step and end time over the
+    explicit diffusion limit 0.3 dx^2 / :data:`DIFFUSIVITY_BOUND` (which binds at fine spacings), plus
+    :data:`EXTRA_STEPS`."""
     s = Scene.from_dict(scene)
     max_dt = s.get("numerics.max_time_step_s")
-    return int(math.ceil(round(2 * s.end_time_s / max_dt, 6))) + EXTRA_STEPS
+    diffusion_dt = 0.3 * s.spacing_m**2 / DIFFUSIVITY_BOUND
+    return int(math.ceil(round(max(2 * s.end_time_s / max_dt, s.end_time_s / diffusion_dt), 6))) + EXTRA_STEPS
+
+
+def run_scenes(run) -> list[dict]:
+    """The scenes a study run simulates (:class:`sphablate.study.plan.Run`): its scene for a reading; for a
+    prediction the column at every spacing of :data:`sphablate.prediction.SPACINGS_UM` (an upper bound: the
+    refinement stops where it converges)."""
+    from sphablate.prediction import SPACINGS_UM, column_depth_um, prediction_scene
+
+    from .plan import PREDICTION
+
+    if run.kind != PREDICTION:
+        return [run.scene]
+    scene = Scene.from_dict(run.scene)
+    depth = column_depth_um(prediction_scene(scene, SPACINGS_UM[0]))
+    return [prediction_scene(scene, dx, depth).data for dx in SPACINGS_UM]
 
 
 def run_mem_mb(scene: dict) -> int:
@@ -109,20 +131,24 @@ def _limit_min(seconds: float) -> int:
     return max(10, int(math.ceil(1.5 * seconds / 60)))
 
 
+def _batch_scenes(batch) -> list[dict]:
+    return [scene for run in batch.runs for scene in run_scenes(run)]
+
+
 def batch_threads(batch, max_threads: dict, particles_per_thread: int = PARTICLES_PER_THREAD) -> int:
     """numba threads of a batch job: the most any of its runs gets (:func:`run_threads`)."""
-    return max(run_threads(run.scene, max_threads, particles_per_thread) for run in batch.runs)
+    return max(run_threads(scene, max_threads, particles_per_thread) for scene in _batch_scenes(batch))
 
 
 def batch_mem_mb(batch) -> int:
     """Memory [MB] of a batch job: its largest run's (:func:`run_mem_mb`); the runs go one after the other."""
-    return max(run_mem_mb(run.scene) for run in batch.runs)
+    return max(run_mem_mb(scene) for scene in _batch_scenes(batch))
 
 
 def batch_runtime_min(batch, threads: int = 1) -> int:
     """Wall-time limit [min] of a batch job: as :func:`run_runtime_min`, with the start-up paid once and
-    the runs' estimated solver times summed."""
-    return _limit_min(RUN_FIXED_SECONDS + sum(_work_seconds(run.scene, threads) for run in batch.runs))
+    the runs' estimated solver times summed (every spacing of a prediction)."""
+    return _limit_min(RUN_FIXED_SECONDS + sum(_work_seconds(scene, threads) for scene in _batch_scenes(batch)))
 
 
 def repeated_runtime_min(scenes, repeats: int, threads: int = 1) -> int:

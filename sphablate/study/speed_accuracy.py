@@ -89,7 +89,7 @@ def make_speed_accuracy_plan(config: dict, plan: Plan | None = None, basedir: st
         if name in names:
             raise StudyError(f"speed_accuracy.scenes: duplicate name {name!r}")
         names.append(name)
-        condition, scene0 = dataset_scene(config, card, dataset, resolution=False)
+        condition, scene0 = dataset_scene(config, card, dataset)
         fluence = simulated_fluence(item["fluence_J_cm2"])
         scene0 = _merge(_merge(scene0, extra_scene), _undot(item.get("scene") or {}))
         spacings = [float(s) for s in item.get("spacings_um", section["spacings_um"])]

@@ -29,10 +29,12 @@ bands, then the Saltelli design of ``sobol_base_samples`` N, N (D + 2) rows
 (:func:`~sphablate.analysis.sensitivity.saltelli_design`) for the indices. Each row's unit
 coordinates go through its input's inverse CDF (``scipy.stats``). Every row runs at every fluence of
 its dataset's grid (``fluence_points`` over the card's range, ``extra_fluences``, the measured
-fluences), in the geometry of ``geometry``: ``column`` (default) -- a 1D column as deep as the
-study's box at the study's spacing, the reduction the speed/accuracy study supports for the axis
-depth -- or ``study`` (the study's own domain). Runs of one condition go in jobs of at most
-``runs_per_job`` (``workflow/rules/uncertainty.smk``); each job writes one part file.
+fluences) in the prediction's geometry and at the spacing the nominal prediction converged at
+(:mod:`sphablate.prediction`: the study's ``full`` prediction at that fluence, a run of this plan,
+:attr:`UncertaintyPlan.runs`), in a column as deep as the sample's own recession bound requires: the
+band and the prediction are one quantity, and the band's discretisation error is the prediction's.
+Runs of one condition go in jobs of at most ``runs_per_job`` (``workflow/rules/uncertainty.smk``);
+each job writes one part file.
 
 Outputs
 -------
@@ -56,7 +58,9 @@ from sphablate.scene import merge as _merge
 from sphablate.scene import undot as _undot
 
 from .plan import (
+    PREDICTION,
     Plan,
+    RunSet,
     StudyError,
     _selected_ids,
     dataset_scene,
@@ -283,6 +287,8 @@ class Condition:
     fluences: list
     datasets: list
     dataset_fluences: dict
+    #: the run key of the nominal prediction at each fluence
+    predictions: list = None
 
 
 @dataclass
@@ -297,6 +303,13 @@ class UncertaintyPlan:
     jobs: list
     section: dict
     cards: dict
+    #: the nominal predictions (the study's ``full`` variant at every fluence of the plan), by run key
+    runs: dict
+
+    def prediction_paths(self, condition: str, root: str) -> list[str]:
+        """The nominal predictions of a condition, in the order of its fluences."""
+        cond = self.conditions[condition]
+        return [self.runs[key].path(root) for key in cond.predictions]
 
     @property
     def n_runs(self) -> int:
@@ -334,7 +347,7 @@ def sample_scene(plan: UncertaintyPlan, condition: str, sample: int, fluence: fl
 
 
 #: defaults of the section's settings
-DEFAULTS = {"band_samples": 128, "sobol_base_samples": 16, "seed": 20240601, "geometry": "column",
+DEFAULTS = {"band_samples": 128, "sobol_base_samples": 16, "seed": 20240601,
             "runs_per_job": 200, "fluence_bands": 2, "conf_level": 0.95, "datasets": "all"}
 
 
@@ -358,8 +371,6 @@ def make_uncertainty_plan(config: dict, plan: Plan | None = None, basedir: str |
         raise StudyError(f"uncertainty: unknown setting(s) {', '.join(sorted(unknown))} (settings: "
                          f"{', '.join([*DEFAULTS, 'inputs', 'fluence_points', 'extra_fluences', 'claims'])})")
     s = {**DEFAULTS, **section}
-    if s["geometry"] not in ("column", "study"):
-        raise StudyError(f"uncertainty.geometry = {s['geometry']!r}: must be column or study")
     inputs = parse_inputs(section.get("inputs"))
     n = len(inputs)
     try:
@@ -376,10 +387,12 @@ def make_uncertainty_plan(config: dict, plan: Plan | None = None, basedir: str |
     n_points = int(section.get("fluence_points", config["fluence_points"]))
     include_measured = config.get("include_measured_fluences", True)
     conditions: dict = {}
+    runs = RunSet(plan.runs)
+    full = _undot(config["variants"]["full"] or {})
     for dataset in ids:
         card = plan.cards[dataset]
         condition, base = dataset_scene(config, card, dataset)
-        base = _uncertainty_geometry(base, s["geometry"], f"uncertainty: dataset {dataset}")
+        base = _merge(base, full)
         grid = fluence_grid(card, n_points, card.points()["fluence_J_cm2"].tolist(), include_measured,
                             extra.get(dataset, ()))
         cond = conditions.get(condition)
@@ -391,21 +404,19 @@ def make_uncertainty_plan(config: dict, plan: Plan | None = None, basedir: str |
         cond.datasets.append(dataset)
         cond.dataset_fluences[dataset] = grid
         cond.fluences = sorted({*cond.fluences, *grid})
-    result = UncertaintyPlan(plan.study, inputs, unit, design, conditions, [], s, {d: plan.cards[d] for d in ids})
+    for cond in conditions.values():
+        cond.predictions = [runs.add(cond.name, "full", f, _merge(cond.scene, {"laser": {"fluence_J_cm2": f}}),
+                                     f"uncertainty: the nominal prediction of {cond.name} at {f:g} J/cm2",
+                                     kind=PREDICTION, share=True) for f in cond.fluences]
+    used = {key for cond in conditions.values() for key in cond.predictions}
+    result = UncertaintyPlan(plan.study, inputs, unit, design, conditions, [], s, {d: plan.cards[d] for d in ids},
+                             {key: run for key, run in runs.runs.items() if key in used})
     for cond in conditions.values():
         _check_extremes(result, cond)
         per_job = max(1, int(s["runs_per_job"]) // len(cond.fluences))
         for index, start in enumerate(range(0, len(design), per_job)):
             result.jobs.append(Job(cond.name, index, tuple(range(start, min(start + per_job, len(design))))))
     return result
-
-
-def _uncertainty_geometry(scene: dict, geometry: str, what: str) -> dict:
-    if geometry == "study":
-        return scene
-    resolved, _ = validated_scene(_merge(scene, {"laser": {"fluence_J_cm2": 1.0}}), what)
-    domain = resolved["domain"]
-    return _merge(scene, {"domain": {"dimension": 1, "size_um": [domain["size_um"][-1]]}})
 
 
 def _check_extremes(plan: UncertaintyPlan, cond: Condition) -> None:
@@ -451,14 +462,17 @@ def c8_observables(run, pulse_duration_ns: float) -> dict:
             "time_of_peak_temperature": float(t[int(np.argmax(temperature))])}
 
 
-def run_job(params: str, progress=None):
+def run_job(params: str, spacings_um, progress=None):
     """Simulate every fluence of a job's design rows; the part Dataset on (sample, fluence).
 
-    ``params`` is the job's :func:`job_params`; ``progress(done, total, text)`` is called after each run.
+    ``params`` is the job's :func:`job_params`; ``spacings_um`` the spacing the nominal prediction converged at, per
+    fluence (each run: :func:`sphablate.prediction.prediction_scene` of the sample's scene at it);
+    ``progress(done, total, text)`` is called after each run.
     """
     import xarray as xr
 
     from sphablate.io import provenance_attrs
+    from sphablate.prediction import prediction_scene
     from sphablate.scene import Scene
     from sphablate.solver import simulate
 
@@ -468,7 +482,7 @@ def run_job(params: str, progress=None):
     total = shape[0] * shape[1]
     for i, (sample, overrides) in enumerate(zip(spec["samples"], spec["overrides"])):
         for k, fluence in enumerate(spec["fluences"]):
-            scene = Scene.from_dict(run_scene(spec["scene"], overrides, fluence))
+            scene = prediction_scene(Scene.from_dict(run_scene(spec["scene"], overrides, fluence)), spacings_um[k])
             run = simulate(scene, check_memory=False)
             for name in ("ablation_depth", "depth_phase_explosion", "depth_evaporation"):
                 values[name][i, k] = float(run[name]) * 1e6
@@ -486,6 +500,8 @@ def run_job(params: str, progress=None):
     coords = {"sample": ("sample", np.asarray(spec["samples"], dtype=np.int32), {"long_name": "design row"}),
               "fluence": ("fluence", np.asarray(spec["fluences"], float),
                           {"units": "J/cm2", "long_name": "laser fluence"})}
+    coords["spacing"] = ("fluence", np.asarray(spacings_um, float) * 1e-6,
+                         {"units": "m", "long_name": "particle spacing of the runs (the nominal prediction's)"})
     attrs = {"title": f"sphablate uncertainty runs of {spec['condition']}, part {spec['index']}",
              "condition": spec["condition"], "params": params,
              **provenance_attrs("sphablate.study.uncertainty.run_job")}
@@ -523,6 +539,7 @@ def collect_uncertainty(plan: UncertaintyPlan, parts: dict):
     fluences = sorted({f for cond in plan.conditions.values() for f in cond.fluences})
     n_s, n_d, n_f = len(plan.design), len(datasets), len(fluences)
     cube = {name: np.full((n_s, n_d, n_f), np.nan) for name in RUN_OUTPUTS}
+    spacing = np.full((n_d, n_f), np.nan)
     for job in plan.jobs:
         part = parts[job]
         part = xr.load_dataset(part) if isinstance(part, (str, Path)) else part
@@ -537,6 +554,7 @@ def collect_uncertainty(plan: UncertaintyPlan, parts: dict):
                 k, kk = fluences.index(f), cond.fluences.index(f)
                 for name in RUN_OUTPUTS:
                     cube[name][rows, j, k] = part[name].values[:, kk]
+                spacing[j, k] = float(part["spacing"].values[kk]) * 1e6
     dims = ("sample", "dataset", "fluence")
     data = {name: (dims, cube[name], {"units": u, "long_name": ln}) for name, (u, ln) in RUN_OUTPUTS.items()}
 
@@ -547,7 +565,9 @@ def collect_uncertainty(plan: UncertaintyPlan, parts: dict):
         {"units": "um", "long_name": "quantiles of the ablation depth over the band samples (input uncertainty)"})
     data["ablation_depth_nominal"] = (("dataset", "fluence"), depth[0],
                                       {"units": "um", "long_name": "ablation depth of the nominal inputs "
-                                       "(the deterministic run in the uncertainty geometry)"})
+                                       "(the prediction's run at its converged spacing)"})
+    data["spacing"] = (("dataset", "fluence"), spacing,
+                       {"units": "um", "long_name": "particle spacing of every sample: the nominal prediction's"})
     data["ablation_depth_band_std"] = (("dataset", "fluence"), np.std(depth[band], axis=0, ddof=1),
                                        {"units": "um", "long_name": "standard deviation of the depth over the "
                                         "band samples"})
@@ -634,7 +654,8 @@ def collect_uncertainty(plan: UncertaintyPlan, parts: dict):
         "design": (f"row 0 nominal; {int(band.sum())} band rows (scrambled Sobol', scipy.stats.qmc, seed "
                    f"{s['seed']}); {int(saltelli.sum())} Saltelli rows (SALib, N = {s['sobol_base_samples']}, "
                    f"first-order and total indices)"),
-        "geometry": s["geometry"],
+        "geometry": "prediction (sphablate.prediction): each sample in the nominal prediction's geometry at its "
+                    "converged spacing, the column as deep as the sample's recession bound",
         "inputs": json.dumps([vars(i) for i in plan.inputs], default=list),
         "note": "NaN where a dataset was not run at a fluence. Depths in um. Open with sphablate.io.load_dataset.",
         **provenance_attrs(f"sphablate.study.uncertainty.collect_uncertainty of study {plan.study}"),

@@ -46,3 +46,9 @@ c515_10ns_25_plume_shielding: {laser: {wavelength_nm: 515, pulse_duration_ns: 10
 c1064_35ns_17p4_rough: {laser: {wavelength_nm: 1064, pulse_duration_ns: 35, fluence_J_cm2: 17.4},
                         domain: {dimension: 1, size_um: [8.0]},
                         physics: {surface_roughness_um: 0.7, roughness_spacing_um: 6.67}}
+# the paper's literal ejection rule at 0.5 ns (the default holds the surface at the front's 0.91 Tc), and the held
+# front at a converged spacing
+c1064_0p5ns_10_paper_rule: {laser: {wavelength_nm: 1064, pulse_duration_ns: 0.5, fluence_J_cm2: 10},
+                            domain: {dimension: 1, size_um: [6.0]}, numerics: {phase_explosion_front: particle}}
+c1064_0p5ns_20_held_0p025um: {laser: {wavelength_nm: 1064, pulse_duration_ns: 0.5, fluence_J_cm2: 20},
+                              domain: {dimension: 1, size_um: [6.0], spacing_um: 0.025, boundary_layers: 16}}

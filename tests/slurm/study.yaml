@@ -1,11 +1,14 @@
 # The small study of tests/test_slurm.py, merged over config/quick.yaml:
 #   snakemake --configfile config/quick.yaml tests/slurm/study.yaml -- results/slurmtest/depths.nc
-# One dataset of the quick study (1D columns 6 um deep, a few seconds per run): the 35 ns set,
-# both variants, at the two ends of its fluence range: 4 runs into depths.nc; plus the 3D
-# evolution run on 2 numba threads (a 2-CPU SLURM job). 5 simulate jobs and 1 depths job.
+# One dataset of the quick study: the 35 ns set, the predictions of both variants (1D columns refined
+# until converged, a few seconds each) at the two ends of its fluence range: 4 runs into depths.nc;
+# plus the 3D evolution run on 2 numba threads (a 2-CPU SLURM job). 5 simulate jobs and 1 depths job.
 study: slurmtest
 datasets:
   select: [colina2011_1064nm_35ns]
+  options:
+    colina2011_1064nm_35ns:
+      variants: [full, no_evaporation]
 fluence_points: 2
 depth_figures:
   - name: fig10

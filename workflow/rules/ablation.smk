@@ -12,6 +12,7 @@ ABLATION_TABLES = [
     "mechanisms.csv",
     "onsets.csv",
     "omissions.csv",
+    "scorecard.csv",
     "claims.json",
 ]
 

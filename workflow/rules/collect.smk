@@ -2,10 +2,9 @@
 
 
 rule depths:
-    """Collect every dataset run, the discretisation error of its depth and the measured points into one netCDF cube."""
+    """Collect every prediction (with its discretisation error), every reading and the measured points into one netCDF cube."""
     input:
         runs=PLAN.dataset_run_paths(RESULTS),
-        convergence=CONVERGENCE.dataset_run_paths(RESULTS) if CONVERGENCE else [],
         cards=PLAN.card_files(),
         points=PLAN.points_files(),
     output:

@@ -8,7 +8,6 @@ from snakemake.utils import validate
 from sphablate import _cache
 from sphablate.io import write_netcdf_atomic
 from sphablate.study import ablation as _ablation
-from sphablate.study import convergence as _convergence
 from sphablate.study import crater as _crater
 from sphablate.study import plan as _plan
 from sphablate.study import resources as _resources
@@ -25,8 +24,6 @@ PLAN = _plan.make_plan(config)
 ABLATION = _ablation.make_ablation_plan(config, PLAN)
 # The speed/accuracy sweep and the stability corners (docs/speed_accuracy.md; config: speed_accuracy,
 # stability; rules speed_accuracy, stability): None without their config section.
-# The discretisation error of the study's depths (config: convergence; part of the depths rule).
-CONVERGENCE = _convergence.make_convergence_plan(config, PLAN)
 SPEED_ACCURACY = _speed_accuracy.make_speed_accuracy_plan(config, PLAN)
 STABILITY = _stability.make_stability_plan(config, PLAN)
 # The craters of a round spot per dataset (config: crater; rules crater_collect, crater).
@@ -36,7 +33,7 @@ CRATER = _crater.make_crater_plan(config, PLAN)
 UNCERTAINTY = _uncertainty.make_uncertainty_plan(config, PLAN)
 # The simulate jobs: every run of every plan once, the main study's first (workflow/rules/simulate.smk).
 BATCHES = _plan.batches(
-    [PLAN, CONVERGENCE, ABLATION, SPEED_ACCURACY, STABILITY, CRATER], int(config.get("run_batches", 2))
+    [PLAN, ABLATION, UNCERTAINTY, SPEED_ACCURACY, STABILITY, CRATER], int(config.get("run_batches", 2))
 )
 STUDY = PLAN.study
 RESULTS = f"results/{STUDY}"
@@ -113,9 +110,14 @@ def uncertainty_file():
 
 
 def _uncertainty_scenes(job):
+    """The nominal sample's scene at each fluence, as a column at 0.0125 um (the spacing is the nominal prediction's,
+    known only once it has run; the estimate takes the finest the 0.5 ns predictions need)."""
+    from sphablate.prediction import prediction_scene
+    from sphablate.scene import Scene
+
     condition = UNCERTAINTY.conditions[job.condition]
     return [
-        _plan.validated_scene(_uncertainty.sample_scene(UNCERTAINTY, job.condition, 0, f), job.name)[0]
+        prediction_scene(Scene.from_dict(_uncertainty.sample_scene(UNCERTAINTY, job.condition, 0, f)), 0.0125).data
         for f in condition.fluences
     ]
 

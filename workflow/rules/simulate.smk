@@ -1,5 +1,5 @@
 # The SPH runs: one job per batch of runs (sphablate.study.plan.batches), each a single process
-# that writes one scene file and one netCDF per run (so Python, numba and the cached kernels
+# that writes one scene file and one netCDF per run (a prediction of a variant, or a reading run as given) (so Python, numba and the cached kernels
 # start once per batch, not once per run). A batch holds runs of one (condition, variant);
 # the runs of a (condition, variant) are spread over `run_batches` batches by a hash of their
 # fluence tag, so a new fluence re-runs its own batch only. Rules are named simulate_<batch>.
@@ -30,6 +30,8 @@ for _batch in BATCHES:
         params:
             # the resolved scenes: a change of config or card changes them and re-runs the batch
             scenes=json.dumps({run.tag: run.scene for run in _batch.runs}, sort_keys=True),
+            # sphablate predict (a variant) or sphablate run (a reading): one kind per batch
+            kind=_batch.runs[0].kind,
             cache=NUMBA_CACHE,
             # compiles the kernels once per version of the sources, under a lock (see the script)
             warmup="workflow/scripts/numba_warmup.sh",

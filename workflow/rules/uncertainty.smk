@@ -13,6 +13,9 @@ for _job in UNCERTAINTY.jobs if UNCERTAINTY else []:
     rule:
         name:
             f"uncertainty_{_job.name}"
+        input:
+            # the nominal predictions of the job's fluences: each sample runs at the spacing they converged at
+            predictions=UNCERTAINTY.prediction_paths(_job.condition, RESULTS),
         output:
             _job.path(RESULTS),
         log:

@@ -5,7 +5,7 @@ description: >
   (dataset ids, variant names, scenes) are checked by sphablate.study.make_plan.
 type: object
 additionalProperties: false
-required: [study, datasets_dir, resolution, fluence_points, variants, datasets, evolution, optics, depth_figures]
+required: [study, datasets_dir, fluence_points, variants, datasets, evolution, optics, depth_figures]
 properties:
   study:
     type: string
@@ -22,9 +22,12 @@ properties:
     type: object
     default: {}
     description: "scene overrides common to every run (any scene key, nested or dotted), e.g. {material: aluminium}"
-  resolution:
+  readings:
     type: object
-    description: "scene overrides that set the resolution of every run, e.g. {domain: {dimension: 3, size_um: [4.8, 4.8, 10.4], spacing_um: 0.2}}"
+    default: {}
+    description: "reading name -> scene overrides of a scene run as given (not a prediction), e.g. the paper's box {domain: {dimension: 3, size_um: [4.8, 4.8, 10.4], spacing_um: 0.2}}; drawn as its own curve, scored in its own metrics rows"
+    additionalProperties:
+      type: [object, "null"]
   fluence_points:
     type: integer
     minimum: 1
@@ -35,7 +38,7 @@ properties:
     description: "also simulate at every fluence that has a measured point (the metrics need them)"
   variants:
     type: object
-    description: "variant name -> scene overrides; 'full' is the model as configured ({})"
+    description: "variant name -> scene overrides of a prediction (physics, material; the prediction chooses the domain); 'full' is the model as configured ({})"
     required: [full]
     additionalProperties:
       type: [object, "null"]
@@ -61,7 +64,7 @@ properties:
               type: array
               items: {type: string}
               minItems: 1
-              description: "variants run for this dataset (default [full])"
+              description: "variants and readings run for this dataset (default [full] and every reading)"
             fluence_points:
               type: integer
               minimum: 1
@@ -82,7 +85,7 @@ properties:
       resolution:
         type: [object, "null"]
         default: null
-        description: "scene overrides replacing the study resolution for this run (null - the study's)"
+        description: "scene overrides that set the domain of this run (null - the default scene's, the paper's box)"
       scene:
         type: object
         default: {}
@@ -290,15 +293,6 @@ properties:
         minimum: 2
         default: 31
         description: "points of craters.nc's radius grid, 0 ... 1.5 w"
-  convergence:
-    type: object
-    description: "the discretisation error of every depth: each run again at these spacings (sphablate.study.convergence)"
-    additionalProperties: false
-    required: [spacings_um]
-    properties:
-      spacings_um: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 3}
-      geometry: {type: string, enum: [column, study], default: column}
-      variants: {type: array, items: {type: string}, minItems: 1}
   uncertainty:
     type: object
     description: "input uncertainty: bands and Sobol' indices (sphablate.study.uncertainty; docs/uncertainty.md)"
@@ -308,7 +302,6 @@ properties:
       band_samples: {type: integer, minimum: 2, description: "scrambled Sobol' points of the band (a power of 2)"}
       sobol_base_samples: {type: integer, minimum: 2, description: "Saltelli N: N (D + 2) runs (a power of 2)"}
       seed: {type: integer}
-      geometry: {type: string, enum: [column, study]}
       datasets:
         oneOf:
           - {type: string, enum: [all]}

@@ -1,4 +1,5 @@
-"""A simulate_<batch> job: write each run's scene file, then run it (sphablate run) in this one process.
+"""A simulate_<batch> job: write each run's scene file, then run it in this one process: ``sphablate predict`` for a
+prediction (a variant), ``sphablate run`` for a reading (sphablate.study.plan.Run.kind).
 
 The numba kernels are compiled once per version of the sources before (numba_warmup.sh, under a
 lock); every run writes its netCDF atomically, so an interrupted batch leaves only complete runs.
@@ -22,12 +23,13 @@ with open(snakemake.log[0], "w") as log:  # noqa: F821
                           stderr=subprocess.STDOUT)
     if warm.returncode:
         sys.exit(warm.returncode)
+    command = "predict" if snakemake.params.kind == "prediction" else "run"  # noqa: F821
     for out, scene_file in zip(snakemake.output.runs, snakemake.output.scenes):  # noqa: F821
         tag = os.path.basename(out)[: -len(".nc")]
         write_text_atomic(Scene.from_dict(scenes[tag]).to_yaml(), scene_file)
-        log.write(f"== sphablate run {scene_file} -o {out} --threads {snakemake.threads}\n")  # noqa: F821
+        log.write(f"== sphablate {command} {scene_file} -o {out} --threads {snakemake.threads}\n")  # noqa: F821
         log.flush()
         with contextlib.redirect_stdout(log), contextlib.redirect_stderr(log):
-            code = cli.main(["run", scene_file, "-o", out, "--threads", str(snakemake.threads)])  # noqa: F821
+            code = cli.main([command, scene_file, "-o", out, "--threads", str(snakemake.threads)])  # noqa: F821
         if code:
             sys.exit(code)

@@ -1,4 +1,5 @@
-"""An uncertainty_<condition>_<k> job: every fluence of its design rows in this one process -> one part file.
+"""An uncertainty_<condition>_<k> job: every fluence of its design rows in this one process -> one part file, each run
+at the spacing its fluence's nominal prediction converged at.
 
 The rule's params.design (sphablate.study.uncertainty.job_params) holds the nominal scene, the fluences and
 each design row's overrides.
@@ -14,6 +15,8 @@ import time
 
 os.environ["SPHABLATE_CACHE_DIR"] = snakemake.params.cache  # noqa: F821 (snakemake object), before sphablate
 
+import xarray as xr  # noqa: E402
+
 from sphablate.io import write_netcdf_atomic  # noqa: E402
 from sphablate.study.uncertainty import run_job  # noqa: E402
 
@@ -28,5 +31,10 @@ with open(snakemake.log[0], "w") as log:  # noqa: F821
         log.write(f"[{done}/{total}, {time.perf_counter() - started:.0f} s] {text}\n")
         log.flush()
 
-    # the params hold the job's scenes (sphablate.study.uncertainty.job_params): no planning here
-    write_netcdf_atomic(run_job(snakemake.params.design, progress), snakemake.output[0])  # noqa: F821
+    # the params hold the job's scenes (sphablate.study.uncertainty.job_params): no planning here; the spacing of each
+    # fluence is the one its nominal prediction (an input, in the order of the fluences) converged at
+    spacings = []
+    for path in snakemake.input.predictions:  # noqa: F821
+        with xr.open_dataset(path) as prediction:
+            spacings.append(float(prediction.attrs["prediction_spacing_um"]))
+    write_netcdf_atomic(run_job(snakemake.params.design, spacings, progress), snakemake.output[0])  # noqa: F821

@@ -1,0 +1,245 @@
+"""The model's prediction for an experiment: the crater-centre depth, converged, with its discretisation error.
+
+One definition, used by ``sphablate predict``, the workflow's depth curves (Figs 7-10), the metrics and the
+uncertainty band:
+
+- **geometry** from the beam. A flat spot (the paper's patch of a beam tens of um wide) has no cold wall
+  within reach of the crater centre: a 1D column. A gaussian or top_hat spot: the crater model of
+  :func:`sphablate.solver.reduction.crater_columns`; where independent 1D columns hold, the centre is the
+  axis column, a 1D column at the peak fluence F0; else the 3D crater of the scene's box.
+- **column depth**: the recession bound plus six diffusion lengths of the material, then the 300 K sink
+  (:func:`column_depth_um`), so that the sink cannot reach the removal front (a run that still reaches it is
+  repeated twice as deep).
+- **spacing**: the column is run at 0.2, 0.1, 0.05, ... um (:data:`SPACINGS_UM`, sinks 0.4 um thick) until
+  the finest two depths differ by at most ``numerics.depth_tolerance`` (2 %) of the finer (or by less than
+  :data:`ABSOLUTE_TOLERANCE_UM`, 2 nm) and by less than the two before them (the differences shrink), at least
+  three spacings; the prediction is the finest depth, its discretisation error the last difference (for a
+  sequence converging at order >= 1 with ratio 2, at least the finest depth's distance from the converged one),
+  ``converged`` whether the test passed by the finest spacing allowed.
+
+The 3D crater (a spot so small that lateral heat flow reaches its centre) is refined only while the lattice
+stays under :data:`MAX_3D_PARTICLES`.
+
+Examples
+--------
+>>> from sphablate import Scene
+>>> p = predict(Scene.from_dict({"laser": {"fluence_J_cm2": 2.0}}))   # 515 nm, 10 ns, 2 J/cm2
+>>> p.geometry, p.converged
+('column', True)
+"""
+
+from __future__ import annotations
+
+import math
+import time
+import warnings
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from sphablate.errors import SphablateWarning
+
+__all__ = ["Prediction", "SPACINGS_UM", "column_depth_um", "predict", "prediction_scene"]
+
+#: spacings [um] of the refinement, coarsest first (each halves the last; 0.4 um sinks divide by each)
+SPACINGS_UM = (0.2, 0.1, 0.05, 0.025, 0.0125, 0.00625)
+#: thickness [um] of the 300 K sink layers at the bottom of a column, at every spacing
+SINK_UM = 0.4
+#: depth differences [um] below this count as converged whatever the relative tolerance: 2 nm, eight atomic layers of
+#: aluminium, a third of the finest spacing and below what a crater-depth measurement resolves (the 4 nm evaporated
+#: by 35 ns at 9 J/cm2 need not agree to 2 %, 0.08 nm)
+ABSOLUTE_TOLERANCE_UM = 2e-3
+#: most particles of a 3D crater lattice the refinement goes to
+MAX_3D_PARTICLES = 2_000_000
+
+
+@dataclass
+class Prediction:
+    """The prediction for one scene (lengths in um)."""
+
+    depth_um: float
+    discretisation_error_um: float
+    geometry: str
+    spacing_um: float
+    converged: bool
+    column_depth_um: float
+    spacings_um: list
+    depths_um: list
+    reasons: list
+    dataset: object = field(repr=False, default=None)
+
+    def to_dict(self) -> dict:
+        """The prediction as plain types (``sphablate predict --json``)."""
+        ds = self.dataset
+        return {"depth_um": self.depth_um, "discretisation_error_um": self.discretisation_error_um,
+                "geometry": self.geometry, "spacing_um": self.spacing_um, "converged": self.converged,
+                "column_depth_um": self.column_depth_um,
+                "depth_phase_explosion_um": float(ds["depth_phase_explosion"]) * 1e6,
+                "depth_evaporation_um": float(ds["depth_evaporation"]) * 1e6,
+                "spacings_um": self.spacings_um, "depths_um": self.depths_um, "reasons": self.reasons}
+
+
+def column_depth_um(scene) -> float:
+    """Depth [um] of the prediction's column: the recession bound plus
+    :data:`~sphablate.solver.reduction.DEPTH_REACH` diffusion lengths, the kernel reach at 0.2 um and the
+    sink, rounded up to a multiple of 0.4 um (so every spacing of :data:`SPACINGS_UM` divides it)."""
+    from sphablate.solver import reduction
+    from sphablate.solver.run import scene_material, solid_reflectivity
+
+    material = scene_material(scene)
+    recession = reduction.max_recession(scene, material, solid_reflectivity(scene, material)) * 1e6
+    reach = math.sqrt(reduction.max_diffusivity(material) * scene.end_time_s) * 1e6
+    probes = max(scene.get("output.probe_depths_um"), default=0.0)
+    need = max(recession + reduction.DEPTH_REACH * reach, probes + 0.2) + math.ceil(
+        2 * scene.get("domain.smoothing_length_ratio")) * 0.2 + SINK_UM
+    return math.ceil(need / SINK_UM - 1e-9) * SINK_UM
+
+
+def _geometry(scene) -> tuple[str, str]:
+    """(geometry, reason) of a scene's prediction: ``column`` or ``3d_crater``."""
+    from sphablate.solver import reduction
+    from sphablate.solver.run import scene_material
+
+    profile = scene.get("laser.spatial_profile")
+    if profile == "flat":
+        return "column", ("geometry: a 1D column, the centre of a flat spot wider than any lateral heat flow "
+                          "(no cold side wall reaches it)")
+    holds, why = reduction.crater_columns(scene.resolved()[0], scene_material(scene))
+    if holds:
+        return "column", f"geometry: the crater's axis column at the peak fluence F0 ({why})"
+    return "3d_crater", f"geometry: the 3D crater of the scene's box ({why})"
+
+
+def prediction_scene(scene, spacing_um: float, depth_um: float | None = None, geometry: str = "column"):
+    """The scene run at one spacing of the refinement: a flat 1D column at the peak fluence F0 as deep as
+    ``depth_um`` (default :func:`column_depth_um`) with 0.4 um sinks, or for ``3d_crater`` the scene's box at the
+    spacing (its sinks at their thickness)."""
+    if geometry == "3d_crater":
+        sink = scene.get("domain.boundary_layers") * scene.resolved()[0].get("domain.spacing_um")
+        return scene.with_updates({"domain.dimension": 3, "domain.spacing_um": spacing_um,
+                                   "domain.boundary_layers": max(1, round(sink / spacing_um)),
+                                   "numerics.crater_model": "3d"})
+    column = scene.with_updates({
+        "laser": {"spatial_profile": "flat", "spot_radius_um": None, "pulse_energy_uJ": None,
+                  "fluence_convention": "peak", "fluence_J_cm2": scene.peak_fluence_J_m2 * 1e-4},
+        "domain": {"dimension": 1, "spacing_um": 0.2, "boundary_layers": round(SINK_UM / 0.2), "size_um": [8.0]},
+    })
+    depth = column_depth_um(column) if depth_um is None else depth_um
+    return column.with_updates({"domain": {"size_um": [depth], "spacing_um": spacing_um,
+                                           "boundary_layers": round(SINK_UM / spacing_um)}})
+
+
+def _settled(depths: list, tolerance: float) -> bool:
+    """The finest two of at least three depths [um] within ``tolerance`` of the finer, or within
+    :data:`ABSOLUTE_TOLERANCE_UM`, and closer than the two before (or all three within it of each other)."""
+    if len(depths) < 3:
+        return False
+    a, b, c = depths[-3:]
+    last, before = abs(c - b), abs(b - a)
+    if max(last, before) < ABSOLUTE_TOLERANCE_UM:
+        return True
+    return last <= max(tolerance * abs(c), ABSOLUTE_TOLERANCE_UM) and last < before
+
+
+def predict(scene, progress=None, spacings_um=SPACINGS_UM, log=None):
+    """The prediction of ``scene`` (see the module docstring).
+
+    Parameters
+    ----------
+    scene : sphablate.scene.Scene
+        Laser, material, physics and numerics of the experiment; its domain is replaced (the geometry, the
+        column depth and the spacing are the prediction's).
+    progress : callable, optional
+        Passed to each run (:func:`sphablate.solver.simulate`).
+    spacings_um : sequence of float
+        The refinement, coarsest first.
+    log : callable, optional
+        Called with one line of text per decision and per run.
+
+    Returns
+    -------
+    Prediction
+        With ``dataset`` the finest run's Dataset, which also carries the refinement (``refinement_spacing``,
+        ``refinement_depth``) and the prediction's scalars (:func:`_annotate`).
+    """
+    say = log or (lambda text: None)
+    geometry, why = _geometry(scene)
+    reasons = [why]
+    say(why)
+    tolerance = scene.get("numerics.depth_tolerance")
+    depth = column_depth_um(prediction_scene(scene, spacings_um[0])) if geometry == "column" else \
+        scene.get("domain.size_um")[-1]
+    if geometry == "column":
+        reasons.append(f"column depth: {depth:g} um (recession bound plus six diffusion lengths, then a "
+                       f"{SINK_UM:g} um sink at 300 K)")
+        say(reasons[-1])
+    while True:
+        done, depths, ds, reached = _refine(scene, geometry, depth, spacings_um, tolerance, progress, say, reasons)
+        if not reached:
+            break
+        depth *= 2
+        reasons.append(f"the removal front reached the sink: the column is made {depth:g} um deep and refined again")
+        say(reasons[-1])
+    converged = _settled(depths, tolerance)
+    error = abs(depths[-1] - depths[-2]) if len(depths) >= 2 else math.nan
+    share = f"{error / depths[-1]:.1%} of the depth" if depths[-1] > 0 else "nothing removed"
+    verdict = (f"converged: the finest two depths ({done[-2]:g}, {done[-1]:g} um) differ by {error:.3g} um "
+               f"({share}; tolerance {tolerance:g} or {ABSOLUTE_TOLERANCE_UM * 1e3:g} nm), less than the two before"
+               if converged else f"not converged: the finest two depths differ by {error:.3g} um at {done[-1]:g} um "
+               f"({share}; tolerance {tolerance:g} or {ABSOLUTE_TOLERANCE_UM * 1e3:g} nm)")
+    reasons.append(verdict)
+    say(verdict)
+    result = Prediction(depths[-1], error, geometry, done[-1], converged, depth, done, depths, reasons)
+    result.dataset = _annotate(ds, result, scene)
+    return result
+
+
+def _refine(scene, geometry, depth, spacings_um, tolerance, progress, say, reasons):
+    """Run the scene at each spacing until :func:`_settled`: (spacings, depths [um], the finest run's Dataset, whether
+    a column's removal front reached its sink)."""
+    from sphablate.solver import simulate
+
+    done, depths, ds = [], [], None
+    for dx in spacings_um:
+        run_scene = prediction_scene(scene, dx, depth, geometry)
+        if geometry == "3d_crater" and np.prod(run_scene.lattice_shape) > MAX_3D_PARTICLES:
+            reasons.append(f"3D crater: {dx:g} um would need {np.prod(run_scene.lattice_shape):,} particles "
+                           f"(> {MAX_3D_PARTICLES:,}); refinement stops")
+            say(reasons[-1])
+            break
+        start = time.perf_counter()
+        with warnings.catch_warnings():
+            warnings.filterwarnings("ignore", message=".*removal front reached the bottom.*", category=SphablateWarning)
+            ds = simulate(run_scene, progress=progress)
+        if geometry == "column" and ds.attrs["depth_limited_by_box"]:
+            return done, depths, ds, True
+        done.append(dx)
+        depths.append(float(ds["ablation_depth"]) * 1e6)
+        say(f"spacing {dx:g} um: depth {depths[-1]:.4f} um ({ds.attrs['n_steps']} steps, "
+            f"{time.perf_counter() - start:.1f} s)")
+        if _settled(depths, tolerance):
+            break
+    return done, depths, ds, False
+
+
+def _annotate(ds, p: Prediction, scene):
+    """The finest run's Dataset with the refinement on ``refinement`` and the prediction as variables and
+    attributes (CF: units, long_name)."""
+    from sphablate.solver.output import _var
+
+    ds = ds.assign_coords(refinement=np.arange(len(p.spacings_um)))
+    ds["refinement"].attrs.update(long_name="refinement step of the prediction (0: coarsest spacing)", units="1")
+    ds = ds.assign(
+        refinement_spacing=_var(("refinement",), np.asarray(p.spacings_um) * 1e-6, "m",
+                                "particle spacing of each refinement step of the prediction"),
+        refinement_depth=_var(("refinement",), np.asarray(p.depths_um) * 1e-6, "m",
+                              "ablation depth at each refinement step of the prediction"),
+        discretisation_error=_var((), p.discretisation_error_um * 1e-6, "m",
+                                  "discretisation error of the prediction: |depth at the finest two spacings|"),
+        prediction_converged=_var((), np.int8(p.converged), "1",
+                                  "1 when the finest two depths agree within numerics.depth_tolerance"),
+    )
+    ds.attrs.update(prediction_geometry=p.geometry, prediction_spacing_um=p.spacing_um,
+                    prediction_column_depth_um=p.column_depth_um, prediction_reasons="\n".join(p.reasons),
+                    prediction_scene=scene.to_yaml())
+    return ds

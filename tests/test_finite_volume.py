@@ -1,0 +1,52 @@
+"""The continuum reference (sphablate.analysis.finite_volume): energy audit with removal, convergence in the cell
+size, and the no-removal heat problem."""
+
+import pytest
+
+from sphablate.analysis.finite_volume import ablation_grid, solve_ablation
+from sphablate.scene import Scene
+
+
+def _column(wavelength, pulse, fluence, depth_um=4.0):
+    return Scene.from_dict({"laser": {"wavelength_nm": wavelength, "pulse_duration_ns": pulse,
+                                      "fluence_J_cm2": fluence},
+                            "domain": {"dimension": 1, "size_um": [depth_um], "spacing_um": 0.2}})
+
+
+def test_ablation_grid_is_uniform_then_grows():
+    w = ablation_grid(4e-6, 2e-9, 1e-6)
+    assert w.sum() == pytest.approx(4e-6)
+    assert w[0] == w[499] == 2e-9 and w[500] > 2e-9 and w.max() <= 50e-9 * (1 + 1e-12)
+
+
+@pytest.mark.parametrize("wavelength,pulse,fluence", [(1064, 0.5, 20.0), (515, 10, 25.0)])
+def test_energy_balance_closes_with_removal(wavelength, pulse, fluence):
+    """absorbed = loss + latent + evaporated sensible + ejected + sink + enthalpy change, to round-off."""
+    r = solve_ablation(_column(wavelength, pulse, fluence, 4.0 if pulse < 1 else 8.0), cell_m=16e-9)
+    assert r["depth"] > 0.1e-6
+    assert abs(r["energy_balance_error"]) < 1e-10 * r["absorbed"]
+    assert r["depth_phase_explosion"] + r["depth_evaporation"] == pytest.approx(r["depth"])
+
+
+@pytest.mark.slow
+def test_depth_converges_with_the_cell_size():
+    """1064 nm / 0.5 ns / 10 J/cm2 (a phase-explosion front): 16 / 8 / 4 nm cells, differences shrinking (first
+    order: the front moves one cell at a time), the finest two within 0.5 %."""
+    depths = [solve_ablation(_column(1064, 0.5, 10.0), cell_m=c * 1e-9)["depth"] for c in (16, 8, 4)]
+    steps = [abs(depths[1] - depths[0]), abs(depths[2] - depths[1])]
+    assert steps[1] < steps[0], depths
+    assert steps[1] < 0.005 * depths[2], depths
+
+
+def test_time_step_is_converged():
+    """Halving the temperature change per step moves the 0.5 ns depth by < 0.1 %."""
+    scene = _column(1064, 0.5, 10.0)
+    coarse = solve_ablation(scene, cell_m=16e-9)["depth"]
+    fine = solve_ablation(scene, cell_m=16e-9, max_temperature_change_K=10.0)["depth"]
+    assert fine == pytest.approx(coarse, rel=1e-3)
+
+
+def test_no_removal_switches_both_mechanisms_off():
+    r = solve_ablation(_column(515, 10, 25.0, 8.0), cell_m=16e-9, removal=False)
+    assert r["depth"] == 0.0 and r["evaporation_latent"] == 0.0 and r["ejected"] == 0.0
+    assert abs(r["energy_balance_error"]) < 1e-10 * r["absorbed"]

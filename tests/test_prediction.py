@@ -1,0 +1,125 @@
+"""The prediction (sphablate.prediction, `sphablate predict`): geometry, column depth, refinement, the held front,
+and its agreement with the independent finite-volume solve of the same continuum problem."""
+
+import json
+
+import numpy as np
+import pytest
+
+from sphablate import cli
+from sphablate.analysis.finite_volume import solve_ablation
+from sphablate.prediction import _settled, column_depth_um, predict, prediction_scene
+from sphablate.scene import Scene
+from sphablate.solver import simulate
+
+
+def _laser(wavelength, pulse, fluence, **extra):
+    return Scene.from_dict({"laser": {"wavelength_nm": wavelength, "pulse_duration_ns": pulse,
+                                      "fluence_J_cm2": fluence}, **extra})
+
+
+def test_settled_needs_three_spacings_and_shrinking_differences():
+    assert not _settled([1.0, 1.0], 0.02)
+    assert _settled([1.2, 1.05, 1.04], 0.02)
+    assert not _settled([1.2, 1.19, 1.17], 0.02)  # within 2 % but the difference grew
+    assert not _settled([1.3, 1.1, 1.0], 0.02)    # shrinking but 10 % apart
+    assert _settled([0.0, 0.0, 0.0], 0.02)        # nothing removed at any spacing
+    assert _settled([0.0026, 0.0035, 0.0040], 0.02)  # 4 nm of evaporation: 0.5 nm apart, within 2 nm
+    assert not _settled([0.0026, 0.0030, 0.0045], 0.02)  # within 2 nm, but the difference grew
+
+
+def test_flat_spot_is_a_column_deep_enough_and_the_round_spot_of_a_wide_beam_its_axis_column():
+    flat = _laser(1064, 35, 46.5)
+    assert prediction_scene(flat, 0.05).get("domain.dimension") == 1
+    depth = column_depth_um(prediction_scene(flat, 0.2))
+    assert depth % 0.4 == pytest.approx(0.0, abs=1e-9) or depth % 0.4 == pytest.approx(0.4, abs=1e-9)
+    wide = _laser(1064, 35, 46.5, **{}).with_updates({"laser.spatial_profile": "gaussian", "laser.spot_radius_um": 5000,
+                                                      "laser.fluence_J_cm2": 46.5})
+    column = prediction_scene(wide, 0.05)
+    assert column.get("laser.spatial_profile") == "flat"
+    assert column.get("laser.fluence_J_cm2") == pytest.approx(46.5)
+    # the average convention: the column gets the peak fluence F0 = 2 F_avg
+    average = wide.with_updates({"laser.fluence_convention": "average", "laser.fluence_J_cm2": 10.0})
+    assert prediction_scene(average, 0.05).get("laser.fluence_J_cm2") == pytest.approx(20.0)
+
+
+def test_held_front_is_the_paper_rule_where_nothing_is_ejected():
+    """515 nm / 10 ns / 7.5 J/cm2 (evaporation only): the held front changes nothing, bitwise."""
+    base = _laser(515, 10, 7.5, domain={"dimension": 1, "size_um": [6.0], "spacing_um": 0.1, "boundary_layers": 4})
+    held = simulate(base.with_updates({"numerics.phase_explosion_front": "held"}))
+    paper = simulate(base.with_updates({"numerics.phase_explosion_front": "particle"}))
+    assert float(held["depth_phase_explosion"]) == 0.0
+    for name in ("ablation_depth", "absorbed_energy", "peak_surface_temperature"):
+        assert float(held[name]) == float(paper[name]), name
+
+
+def test_held_front_converges_at_0p5ns_where_the_paper_rule_does_not():
+    """1064 nm / 0.5 ns / 20 J/cm2 in 1D: held 2.412 / 2.362 / 2.336 um at 0.1 / 0.05 / 0.025 um (differences
+    shrinking, the finest two 1.1 % apart); the paper's rule 1.30 / 1.51 / 2.13 um (the new surface particle
+    after each ejection reflects like the solid). Measured in docs/solver.md, Convergence."""
+    def depths(front):
+        out = []
+        for dx in (0.1, 0.05, 0.025):
+            scene = prediction_scene(_laser(1064, 0.5, 20.0, numerics={"phase_explosion_front": front}), dx)
+            out.append(float(simulate(scene)["ablation_depth"]) * 1e6)
+        return out
+
+    held, paper = depths("held"), depths("particle")
+    assert _settled(held, 0.02), held
+    assert not _settled(paper, 0.02), paper
+    assert abs(held[2] - held[1]) < abs(held[1] - held[0])
+    # the held front absorbs what the continuum absorbs; the paper's rule loses it at every ejection
+    assert held[2] > 1.05 * paper[2]
+
+
+def test_predict_reports_its_choices():
+    p = predict(_laser(1064, 0.5, 10.0))
+    assert p.geometry == "column" and p.converged
+    assert p.spacings_um[:3] == [0.2, 0.1, 0.05] and p.spacing_um == p.spacings_um[-1]
+    assert p.discretisation_error_um == pytest.approx(abs(p.depths_um[-1] - p.depths_um[-2]))
+    assert p.depth_um == pytest.approx(float(p.dataset["ablation_depth"]) * 1e6)
+    assert any("1D column" in r for r in p.reasons) and any("converged" in r for r in p.reasons)
+    assert p.dataset["refinement_depth"].attrs["units"] == "m"
+    assert int(p.dataset["prediction_converged"]) == 1
+
+
+def test_predict_cli_json(tmp_path, capsys):
+    scene = tmp_path / "scene.yaml"
+    scene.write_text("laser: {wavelength_nm: 1064, pulse_duration_ns: 0.5, fluence_J_cm2: 5.0}\n")
+    out = tmp_path / "p.nc"
+    assert cli.main(["predict", str(scene), "--json", "-o", str(out)]) == cli.EXIT_OK
+    captured = capsys.readouterr()
+    result = json.loads(captured.out)
+    for key in ("depth_um", "discretisation_error_um", "geometry", "spacing_um", "converged"):
+        assert key in result
+    assert result["converged"] is True and result["geometry"] == "column"
+    assert "geometry:" in captured.err and out.exists()
+
+
+def test_predict_cli_bad_input(tmp_path, capsys):
+    scene = tmp_path / "scene.yaml"
+    scene.write_text("laser: {fluence_J_cm2: -3}\n")
+    assert cli.main(["predict", str(scene)]) == cli.EXIT_BAD_INPUT
+    assert "laser.fluence_J_cm2" in capsys.readouterr().err
+
+
+#: the six scenes the prediction is held against the continuum reference with: (wavelength, pulse, fluence,
+#: FV cell [nm]); the FV cells are fine enough that halving them moves the depth by < 0.5 %
+#: (tests/test_finite_volume.py)
+SIX = [(515, 10, 7.5, 16), (515, 10, 25, 16), (532, 10, 15, 16), (1064, 35, 46.5, 16), (1064, 0.5, 10, 4),
+       (1064, 0.5, 20, 4)]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("wavelength,pulse,fluence,cell_nm", SIX)
+def test_prediction_agrees_with_the_continuum_reference(wavelength, pulse, fluence, cell_nm):
+    """The prediction (converged) within 3 % of the finite-volume solve of the same 1D problem with removal.
+
+    Measured (docs/solver.md, The prediction against the continuum): see the table there."""
+    scene = _laser(wavelength, pulse, fluence)
+    p = predict(scene)
+    assert p.converged, p.reasons
+    reference = solve_ablation(prediction_scene(scene, 0.2), cell_m=cell_nm * 1e-9)
+    assert abs(reference["energy_balance_error"]) < 1e-9 * reference["absorbed"]
+    assert p.depth_um == pytest.approx(reference["depth"] * 1e6, rel=0.03), (p.depths_um, reference["depth"])
+    assert np.isfinite(p.discretisation_error_um)
