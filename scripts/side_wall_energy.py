@@ -4,7 +4,8 @@ For each validation laser at the top of its fluence range, the paper's box (3D, 
 300 K side and bottom layers, the paper's ejection rule) and a 1D column of the same depth at the same spacing
 with the same rule: the axis depth of each, and where the box's absorbed energy went (the 300 K boundary layers,
 which the depth reduction keeps six diffusion lengths below the removal front, so what they take is taken by the
-sides). Prints a Markdown table (docs/solver.md, "The prediction") and writes it as CSV with --csv.
+sides; the column's share, into the same bottom, says how little of it is the bottom's). Prints a Markdown
+table (docs/solver.md, "The prediction") and writes it as CSV with --csv.
 
     python scripts/side_wall_energy.py [--csv out.csv]
 """
@@ -37,7 +38,9 @@ def measure(wavelength, pulse, fluence) -> dict:
             "box depth (um)": float(box["ablation_depth"]) * 1e6,
             "column depth (um)": float(column["ablation_depth"]) * 1e6,
             "box / column": float(box["ablation_depth"]) / max(float(column["ablation_depth"]), 1e-30),
-            "absorbed into the 300 K layers (%)": 100 * float(box["boundary_sink_energy"]) / absorbed,
+            "box: absorbed into the 300 K layers (%)": 100 * float(box["boundary_sink_energy"]) / absorbed,
+            "column: into its 300 K bottom (%)": 100 * float(column["boundary_sink_energy"])
+            / float(column["absorbed_energy"]),
             "box reduction": box.attrs["reduction"]}
 
 

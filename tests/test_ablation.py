@@ -259,7 +259,9 @@ def test_ablation_plan_shares_runs(name):
 
 def test_quick_ablation_is_cheap():
     abl = make_ablation_plan(_config("quick"), basedir=REPO)
-    assert all(run.dimension == 1 for run in abl.runs.values())
+    # predictions (1D columns) but the paper's box, the one reading
+    assert {run.kind for run in abl.runs.values() if run.variant != "paper_box"} == {"prediction"}
+    assert {run.kind for run in abl.runs.values() if run.variant == "paper_box"} == {"reading"}
     assert len(abl.runs) <= 200
 
 

@@ -210,8 +210,8 @@ def test_the_crater_study_runs_each_dataset_on_the_stated_spot():
         laser, domain = run.scene["laser"], run.scene["domain"]
         assert run.variant == CRATER_VARIANT
         assert laser["spatial_profile"] == "gaussian" and laser["spot_radius_um"] == 40
-        # the box 4 w wide (2 w from the axis to the sink layers) and as deep as the study's
-        assert domain["dimension"] == 3 and domain["size_um"][0] >= 4 * 40 and domain["size_um"][-1] == 6.0
+        # the box 4 w wide (2 w from the axis to the sink layers) and as deep as the default scene's
+        assert domain["dimension"] == 3 and domain["size_um"][0] >= 4 * 40 and domain["size_um"][-1] == 10.4
 
 
 def test_a_card_may_state_its_beam_and_the_condition_says_so(tmp_path):

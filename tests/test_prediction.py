@@ -25,7 +25,7 @@ def test_settled_needs_three_spacings_and_shrinking_differences():
     assert not _settled([1.3, 1.1, 1.0], 0.02)    # shrinking but 10 % apart
     assert _settled([0.0, 0.0, 0.0], 0.02)        # nothing removed at any spacing
     assert _settled([0.0026, 0.0035, 0.0040], 0.02)  # 4 nm of evaporation: 0.5 nm apart, within 2 nm
-    assert not _settled([0.0026, 0.0030, 0.0045], 0.02)  # within 2 nm, but the difference grew
+    assert not _settled([0.0020, 0.0030, 0.0055], 0.02)  # 2.5 nm apart, and the difference grew
 
 
 def test_flat_spot_is_a_column_deep_enough_and_the_round_spot_of_a_wide_beam_its_axis_column():

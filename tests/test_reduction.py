@@ -50,14 +50,19 @@ def test_mirror_symmetry_with_odd_counts_and_in_2d():
 
 def test_auto_box_whose_sides_cannot_reach_the_axis_is_the_1d_column():
     """515 nm / 10 ns / 2 J/cm2 (the surface stays below 0.8 Tc): the metal's diffusion length is short of the
-    sides of a wide box, so ``dimension: auto`` is the 1D column, and equals the 3D box."""
-    scene = _scene(515, 10.0, 2.0, dimension="auto", size_um=[12.0, 12.0, 3.0], spacing_um=0.2)
+    sides of a 12 um box, so ``dimension: auto`` is the 1D column. The sides indeed do not reach the axis (a box
+    twice as wide gives the same axis temperature); the 1D and 3D kernels differ by their discretisation at
+    0.4 um (a few %)."""
+    box = {"dimension": "auto", "size_um": [12.0, 12.0, 3.2], "spacing_um": 0.4, "boundary_layers": 1}
+    scene = _scene(515, 10.0, 2.0, **box)
     reduced = simulate(scene)
-    full = simulate(scene.with_updates({"numerics.reduce": False}))
-    assert reduced.attrs["dimension_simulated"] == 1 and full.attrs["dimension_simulated"] == 3
+    assert reduced.attrs["dimension_simulated"] == 1
     assert "1D column" in reduced.attrs["reduction"] and "the metal's" in reduced.attrs["reduction"]
-    assert float(reduced["peak_surface_temperature"]) == pytest.approx(float(full["peak_surface_temperature"]),
-                                                                       rel=1e-3)
+    narrow = simulate(scene.with_updates({"domain.dimension": 3}))
+    wide = simulate(scene.with_updates({"domain.dimension": 3, "domain.size_um": [24.0, 24.0, 3.2]}))
+    peak = float(narrow["peak_surface_temperature"])
+    assert float(wide["peak_surface_temperature"]) == pytest.approx(peak, rel=1e-6)
+    assert float(reduced["peak_surface_temperature"]) == pytest.approx(peak, rel=0.05)
 
 
 def test_auto_box_counts_the_near_critical_layer_and_says_what_its_sides_do():

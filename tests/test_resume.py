@@ -34,6 +34,7 @@ def _workdir(tmp_path, name):
     config.update(study="resume", fluence_points=6, numba_cache_dir=str(REPO / ".numba_cache"))
     config["datasets"] = {"select": ["synthetic_test_515nm_10ns"]}
     config["readings"] = {}
+    config["uncertainty"] = None  # the band is not what this test is about (and it costs minutes)
     config["depth_figures"] = []
     (work / "config" / "resume.yaml").write_text(yaml.safe_dump(config))
     return work

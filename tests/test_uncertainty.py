@@ -187,7 +187,7 @@ def test_the_band_of_one_fixed_input_collapses_to_the_deterministic_run():
     fluence = cond.fluences[0]
     nominal = Scene.from_dict({**copy.deepcopy(cond.scene), "laser": {**cond.scene["laser"], "fluence_J_cm2": fluence}})
     deterministic = simulate(prediction_scene(nominal, SPACING_UM), check_memory=False)
-    assert float(unc["spacing"].sel(dataset="lutey2013_1064nm_0p5ns", fluence=fluence)) == SPACING_UM
+    assert float(unc["spacing"].sel(dataset="lutey2013_1064nm_0p5ns", fluence=fluence)) == pytest.approx(SPACING_UM)
     depth = unc["ablation_depth"].sel(dataset="lutey2013_1064nm_0p5ns", fluence=fluence).values
     assert depth[0] == pytest.approx(float(deterministic["ablation_depth"]) * 1e6, rel=1e-12)
     assert np.all(depth == depth[0]) and depth[0] > 0

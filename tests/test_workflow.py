@@ -229,6 +229,7 @@ def test_synthetic_dataset_reaches_depths_and_metrics(tmp_path):
     config.update(study="synthetic", fluence_points=2, numba_cache_dir=str(REPO / ".numba_cache"))
     config["datasets"] = {"select": [SYNTHETIC_ID]}
     config["readings"] = {}
+    config["uncertainty"] = None  # the band is not what this test is about (and it costs minutes)
     config["depth_figures"] = [{"name": "fig99", "datasets": [SYNTHETIC_ID], "title": "synthetic"}]
     (work / "config" / "synthetic.yaml").write_text(yaml.safe_dump(config))
     targets = ["results/synthetic/depths.nc", "results/synthetic/metrics.csv"]

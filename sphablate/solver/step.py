@@ -50,7 +50,7 @@ depend on the number of threads.
 import math
 from collections import namedtuple
 
-from numba import njit, prange
+from numba import get_num_threads, njit, prange
 
 from ..physics.constants import BOLTZMANN
 from ..physics.laser import time_to_next_pulse, train_fluence_between, train_intensity
@@ -104,15 +104,40 @@ def working_depth(cfg, sp, columns, clock):
     return min(cfg.nz, heated + sp.reach)
 
 
+@njit(cache=True, inline="always")
+def _properties_of_column(col, cfg, p, depth, h, mfrac, state, T, k, V, cp, Tp, kp, Vkp, index):
+    """:func:`update_properties` of lattice column ``col``. Inlined into a ``prange`` body, it takes the arrays it
+    writes as arguments, each bound to a name before the loop (writes through a bundle there are lost, see
+    :mod:`.state`)."""
+    nz = cfg.nz
+    for i in range(col * nz, col * nz + depth):
+        T[i] = temperature(h[i], p)
+        cp[i] = heat_capacity(T[i], p)
+        q = index[i]
+        Tp[q] = T[i]
+        if state[i] >= EJECTED:
+            k[i] = 0.0
+            V[i] = 0.0
+            kp[q] = 1.0
+            Vkp[q] = 0.0
+            continue
+        k[i] = conductivity(T[i], p)
+        rho = cfg.rho0 if cfg.lattice_density else density(T[i], p)
+        V[i] = mfrac[i] * cfg.measure * cfg.rho0 / rho
+        # the sweep's pairs: with interval pairs the metal's k (dielectric_pairs adds the rest)
+        kp[q] = metal_conductivity(T[i], p) if cfg.interval_pairs else k[i]
+        Vkp[q] = V[i] * kp[q]
+
+
 @njit(parallel=True, cache=True)
 def update_properties(cfg, p, depth, particles, fields, sp, padded):
     """Fill T [K], k [W/(m K)], V (SPH volume [m^d]) and c_p [J/(kg K)] of the particles in
     the top ``depth`` layers from their enthalpy.
 
     Also loads the padded arrays of the sweep (:mod:`.sweep`): T, k and V k, with
-    V k = 0 and k = 1 for removed particles (no exchange), and the mirror ghosts.
+    V k = 0 and k = 1 for removed particles (no exchange), and the mirror ghosts. On one thread the
+    columns are a plain loop (a parallel region costs microseconds even then, a 1D column's whole step).
     """
-    nz = cfg.nz
     # one statement per array, before the prange: writes through a tuple are lost (see .state)
     h = particles.h
     mfrac = particles.mfrac
@@ -125,24 +150,12 @@ def update_properties(cfg, p, depth, particles, fields, sp, padded):
     kp = padded.k
     Vkp = padded.Vk
     index = sp.index
-    for col in prange(cfg.nx * cfg.ny):
-        for i in range(col * nz, col * nz + depth):
-            T[i] = temperature(h[i], p)
-            cp[i] = heat_capacity(T[i], p)
-            q = index[i]
-            Tp[q] = T[i]
-            if state[i] >= EJECTED:
-                k[i] = 0.0
-                V[i] = 0.0
-                kp[q] = 1.0
-                Vkp[q] = 0.0
-                continue
-            k[i] = conductivity(T[i], p)
-            rho = cfg.rho0 if cfg.lattice_density else density(T[i], p)
-            V[i] = mfrac[i] * cfg.measure * cfg.rho0 / rho
-            # the sweep's pairs: with interval pairs the metal's k (dielectric_pairs adds the rest)
-            kp[q] = metal_conductivity(T[i], p) if cfg.interval_pairs else k[i]
-            Vkp[q] = V[i] * kp[q]
+    if get_num_threads() == 1:
+        for col in range(cfg.nx * cfg.ny):
+            _properties_of_column(col, cfg, p, depth, h, mfrac, state, T, k, V, cp, Tp, kp, Vkp, index)
+    else:
+        for col in prange(cfg.nx * cfg.ny):
+            _properties_of_column(col, cfg, p, depth, h, mfrac, state, T, k, V, cp, Tp, kp, Vkp, index)
     copy_mirror_ghosts(sp, depth, padded)
 
 
@@ -274,49 +287,51 @@ def surface_reflectivity(Ts, cfg, p):
                               cfg.double_reflection_fraction)
 
 
+@njit(cache=True)
+def _surface_of_column(a, I_t, cfg, p, particles, fields, stencil, columns):
+    """:func:`surface_rates` of irradiated column ``a``."""
+    T, source = fields.T, fields.source
+    top = columns.top
+    nz = cfg.nz
+    last = nz - cfg.boundary_layers
+    c = columns.number[a]
+    columns.n_shares[a] = 0
+    if top[c] >= last:
+        return
+    i = c * nz + top[c]
+    incident = columns.transmission[a] * I_t * columns.beam[a]
+    Ts = surface_temperature(i, top[c] + 1 < last, cfg, p, particles.mfrac, particles.state, T)
+    if cfg.held_front and columns.front[a]:
+        T_pe = p.phase_explosion_fraction * p.critical_temperature
+        if net_surface_flux(T_pe, incident, cfg, p) > 0.0:
+            Ts = T_pe
+        else:
+            columns.front[a] = 0  # the light no longer holds the surface at 0.91 T_c: the front stops
+    R = surface_reflectivity(Ts, cfg, p)
+    mdot = evaporation_flux(Ts, p) if (cfg.evaporation and Ts >= p.melting_point) else 0.0
+    loss = heat_loss_flux(Ts, p) * cfg.area if cfg.heat_loss else 0.0
+    columns.R[a] = R
+    columns.mdot[a] = mdot
+    columns.loss[a] = loss
+    n = surface_shares(c, top[c], cfg, p, stencil, particles, fields, columns.share_index[a], columns.share[a])
+    columns.n_shares[a] = n
+    q = (1.0 - R) * incident * cfg.area - p.latent_heat_vaporisation * mdot * cfg.area - loss
+    for b in range(n):
+        source[columns.share_index[a, b]] += columns.share[a, b] * q
+
+
 @njit(parallel=True, cache=True)
 def surface_rates(t, cfg, p, particles, fields, stencil, columns):
     """Per irradiated column at time t [s], the reflectivity, evaporation flux, heat loss and
     the particles sharing the surface energy (columns.R, mdot, loss, n_shares, share_index, share), and
     the surface power [W] at t added to fields.source (for the step size)."""
-    # one statement per array, before the prange: writes through a tuple are lost (see .state)
-    T = fields.T
-    source = fields.source
-    number = columns.number
-    top = columns.top
-    col_R = columns.R
-    col_beam = columns.beam
-    col_mdot = columns.mdot
-    col_loss = columns.loss
-    col_n = columns.n_shares
-    col_idx = columns.share_index
-    col_share = columns.share
-    col_Tr = columns.transmission
-    col_front = columns.front
-    nz = cfg.nz
-    last = nz - cfg.boundary_layers
     I_t = train_intensity(t, cfg.fluence, cfg.duration, cfg.pulses, cfg.period)
-    for a in prange(number.size):
-        c = number[a]
-        col_n[a] = 0
-        if top[c] >= last:
-            continue
-        i = c * nz + top[c]
-        Ts = surface_temperature(i, top[c] + 1 < last, cfg, p, particles.mfrac, particles.state, T)
-        if cfg.held_front and col_front[a]:
-            T_pe = p.phase_explosion_fraction * p.critical_temperature
-            if net_surface_flux(T_pe, col_Tr[a] * I_t * col_beam[a], cfg, p) > 0.0:
-                Ts = T_pe
-            else:
-                col_front[a] = 0  # the light no longer holds the surface at 0.91 T_c: the front stops
-        col_R[a] = surface_reflectivity(Ts, cfg, p)
-        col_mdot[a] = evaporation_flux(Ts, p) if (cfg.evaporation and Ts >= p.melting_point) else 0.0
-        col_loss[a] = heat_loss_flux(Ts, p) * cfg.area if cfg.heat_loss else 0.0
-        col_n[a] = surface_shares(c, top[c], cfg, p, stencil, particles, fields, col_idx[a], col_share[a])
-        q = ((1.0 - col_R[a]) * col_Tr[a] * I_t * col_beam[a] * cfg.area
-             - p.latent_heat_vaporisation * col_mdot[a] * cfg.area - col_loss[a])
-        for b in range(col_n[a]):
-            source[col_idx[a, b]] += col_share[a, b] * q
+    if get_num_threads() == 1:
+        for a in range(columns.number.size):
+            _surface_of_column(a, I_t, cfg, p, particles, fields, stencil, columns)
+    else:
+        for a in prange(columns.number.size):
+            _surface_of_column(a, I_t, cfg, p, particles, fields, stencil, columns)
 
 
 @njit(cache=True)
@@ -449,6 +464,27 @@ def dielectric_pairs(with_conductance, cfg, p, depth, sp, padded):
                     C[r] += extra
 
 
+@njit(cache=True, inline="always")
+def _limits_of_column(col, dt, with_conductance, cfg, depth, state, mfrac, cp, source, P, C, index, col_dt, col_bad):
+    """:func:`step_limits` of lattice column ``col`` (the arrays as for :func:`_properties_of_column`)."""
+    nz = cfg.nz
+    limit = dt
+    col_bad[col] = -1
+    for i in range(col * nz, col * nz + depth):
+        if state[i] != ACTIVE:
+            continue
+        rate = P[index[i]] + source[i]
+        if not math.isfinite(rate):
+            col_bad[col] = i
+            break
+        heat_cap = mfrac[i] * cfg.m0 * cp[i]
+        if rate != 0.0:
+            limit = min(limit, cfg.max_dT * heat_cap / abs(rate))
+        if with_conductance and C[index[i]] > 0.0:
+            limit = min(limit, heat_cap / C[index[i]])
+    col_dt[col] = limit
+
+
 @njit(parallel=True, cache=True)
 def step_limits(dt, with_conductance, cfg, depth, particles, fields, sp, padded, partials):
     """Per lattice column, the smallest of dt [s], the |dT| limits and (if computed) the
@@ -464,23 +500,14 @@ def step_limits(dt, with_conductance, cfg, depth, particles, fields, sp, padded,
     col_dt = partials.dt
     col_bad = partials.bad
     index = sp.index
-    nz = cfg.nz
-    for col in prange(cfg.nx * cfg.ny):
-        limit = dt
-        col_bad[col] = -1
-        for i in range(col * nz, col * nz + depth):
-            if state[i] != ACTIVE:
-                continue
-            rate = P[index[i]] + source[i]
-            if not math.isfinite(rate):
-                col_bad[col] = i
-                break
-            heat_cap = mfrac[i] * cfg.m0 * cp[i]
-            if rate != 0.0:
-                limit = min(limit, cfg.max_dT * heat_cap / abs(rate))
-            if with_conductance and C[index[i]] > 0.0:
-                limit = min(limit, heat_cap / C[index[i]])
-        col_dt[col] = limit
+    if get_num_threads() == 1:
+        for col in range(cfg.nx * cfg.ny):
+            _limits_of_column(col, dt, with_conductance, cfg, depth, state, mfrac, cp, source, P, C, index, col_dt,
+                              col_bad)
+    else:
+        for col in prange(cfg.nx * cfg.ny):
+            _limits_of_column(col, dt, with_conductance, cfg, depth, state, mfrac, cp, source, P, C, index, col_dt,
+                              col_bad)
 
 
 @njit(cache=True)
@@ -539,12 +566,30 @@ def deposit(t, dt, cfg, p, particles, fields, columns, audit):
             source[col_idx[a, b]] += col_share[a, b] * q
 
 
+@njit(cache=True, inline="always")
+def _enthalpy_of_column(col, dt, cfg, depth, sunk, h, mfrac, state, source, P, index, col_sink, col_heated):
+    """:func:`update_enthalpy` of lattice column ``col`` (the arrays as for :func:`_properties_of_column`)."""
+    nz = cfg.nz
+    sink = 0.0
+    heated = 0
+    for iz in range(sunk):
+        i = col * nz + iz
+        if state[i] == BOUNDARY:
+            sink += dt * P[index[i]]
+        elif state[i] == ACTIVE and iz < depth:
+            h[i] = h[i] + (dt * P[index[i]] + source[i]) / (mfrac[i] * cfg.m0)
+            source[i] = 0.0
+            if h[i] > COLD_ENTHALPY:
+                heated = iz + 1
+    col_sink[col] = sink
+    col_heated[col] = heated
+
+
 @njit(parallel=True, cache=True)
 def update_enthalpy(dt, cfg, depth, sunk, particles, fields, sp, padded, partials):
     """h_i += (dt P_i + Q_i) / m_i [J/kg] for the active particles of the top ``depth``
     layers (Q_i = fields.source, the surface energy, then cleared); per column, the energy [J] into its boundary
-    particles
-    of the top ``sunk`` layers (partials.sink) and the number of top layers holding a particle warmer
+    particles of the top ``sunk`` layers (partials.sink) and the number of top layers holding a particle warmer
     than COLD_ENTHALPY (partials.heated)."""
     # one statement per array, before the prange: writes through a tuple are lost (see .state)
     h = particles.h
@@ -555,21 +600,12 @@ def update_enthalpy(dt, cfg, depth, sunk, particles, fields, sp, padded, partial
     col_sink = partials.sink
     col_heated = partials.heated
     index = sp.index
-    nz = cfg.nz
-    for col in prange(cfg.nx * cfg.ny):
-        sink = 0.0
-        heated = 0
-        for iz in range(sunk):
-            i = col * nz + iz
-            if state[i] == BOUNDARY:
-                sink += dt * P[index[i]]
-            elif state[i] == ACTIVE and iz < depth:
-                h[i] = h[i] + (dt * P[index[i]] + source[i]) / (mfrac[i] * cfg.m0)
-                source[i] = 0.0
-                if h[i] > COLD_ENTHALPY:
-                    heated = iz + 1
-        col_sink[col] = sink
-        col_heated[col] = heated
+    if get_num_threads() == 1:
+        for col in range(cfg.nx * cfg.ny):
+            _enthalpy_of_column(col, dt, cfg, depth, sunk, h, mfrac, state, source, P, index, col_sink, col_heated)
+    else:
+        for col in prange(cfg.nx * cfg.ny):
+            _enthalpy_of_column(col, dt, cfg, depth, sunk, h, mfrac, state, source, P, index, col_sink, col_heated)
 
 
 @njit(cache=True)

@@ -30,7 +30,7 @@ then leaves them out (they cost a third of the sweep).
 from collections import namedtuple
 
 import numpy as np
-from numba import njit, prange
+from numba import get_num_threads, njit, prange
 
 from .lattice import ACTIVE
 from .state import Padded
@@ -92,21 +92,35 @@ def padded_arrays(sweep_plan):
                   D=np.zeros(n))
 
 
+@njit(cache=True, inline="always")
+def _ghosts_of_layer(la, sp, Tp, kp, Vkp):
+    """The mirror ghosts of layer ``la``. Inlined into a ``prange`` body, it takes the arrays it writes as
+    arguments, each bound to a name before the loop (writes through a bundle there are lost, see :mod:`.state`)."""
+    shift = la * sp.layer
+    for g in range(sp.ghost_dst.size):
+        dst = sp.ghost_dst[g] + shift
+        src = sp.ghost_src[g] + shift
+        Tp[dst] = Tp[src]
+        kp[dst] = kp[src]
+        Vkp[dst] = Vkp[src]
+
+
 @njit(parallel=True, cache=True)
 def copy_mirror_ghosts(sp, layers, padded):
-    """Fill the mirror ghosts of T, k and V k in the top ``layers`` layers from their images."""
+    """Fill the mirror ghosts of T, k and V k in the top ``layers`` layers from their images (none without
+    mirror planes; a plain loop on one thread)."""
+    if sp.ghost_dst.size == 0:
+        return
     # one statement per array, before the prange: writes through a tuple are lost (see .state)
     Tp = padded.T
     kp = padded.k
     Vkp = padded.Vk
-    for la in prange(layers):
-        shift = la * sp.layer
-        for g in range(sp.ghost_dst.size):
-            dst = sp.ghost_dst[g] + shift
-            src = sp.ghost_src[g] + shift
-            Tp[dst] = Tp[src]
-            kp[dst] = kp[src]
-            Vkp[dst] = Vkp[src]
+    if get_num_threads() == 1:
+        for la in range(layers):
+            _ghosts_of_layer(la, sp, Tp, kp, Vkp)
+    else:
+        for la in prange(layers):
+            _ghosts_of_layer(la, sp, Tp, kp, Vkp)
 
 
 @njit(cache=True)
@@ -139,6 +153,72 @@ def diffusion_may_limit(dt, m0, depth, sp, particles, fields, k_always, factor):
     return False
 
 
+@njit(cache=True, inline="always")
+def _sweep_column(first, depth, with_conductance, sp, Tp, kp, Vkp, P, C, Q, D):
+    """:func:`_sweep_block` of a 1D column (one cell per layer): the same terms in the same order, indexed instead
+    of sliced (a slice per offset and layer costs more than its one pair)."""
+    L = sp.layer
+    for la in range(first, min(depth, first + sp.reach)):
+        i = la * L
+        for o in range(sp.shifts.size):
+            j = i + sp.shifts[o]
+            c = sp.weights[o] * (Vkp[i] * Vkp[j]) / (kp[i] + kp[j])
+            f = c * (Tp[j] - Tp[i])
+            P[i] += f
+            Q[j] -= f
+            if with_conductance:
+                C[i] += c
+                D[j] += c
+
+
+@njit(cache=True, inline="always")
+def _sweep_block(first, depth, with_conductance, sp, Tp, kp, Vkp, P, C, Q, D):
+    """The pair terms of the layers ``first`` ... ``first + reach - 1`` (below ``depth``) of :func:`conduction`
+    (the arrays as for :func:`_ghosts_of_layer`)."""
+    L = sp.layer
+    for la in range(first, min(depth, first + sp.reach)):
+        s = la * L
+        e = s + sp.span
+        n = e - s
+        Ti, ki, Vi, Pi, Ci = Tp[s:e], kp[s:e], Vkp[s:e], P[s:e], C[s:e]
+        for o in range(sp.shifts.size):
+            d = sp.shifts[o]
+            g = sp.weights[o]
+            Tj, kj, Vj = Tp[s + d:e + d], kp[s + d:e + d], Vkp[s + d:e + d]
+            Qj, Dj = Q[s + d:e + d], D[s + d:e + d]
+            if with_conductance:
+                for t in range(n):
+                    c = g * (Vi[t] * Vj[t]) / (ki[t] + kj[t])
+                    f = c * (Tj[t] - Ti[t])
+                    Pi[t] += f
+                    Qj[t] -= f
+                    Ci[t] += c
+                    Dj[t] += c
+            else:
+                for t in range(n):
+                    f = g * (Vi[t] * Vj[t]) / (ki[t] + kj[t]) * (Tj[t] - Ti[t])
+                    Pi[t] += f
+                    Qj[t] -= f
+
+
+@njit(cache=True, inline="always")
+def _clear(lo, hi, with_conductance, P, C, Q, D):
+    for a in range(lo, hi):
+        P[a] = 0.0
+        Q[a] = 0.0
+        if with_conductance:
+            C[a] = 0.0
+            D[a] = 0.0
+
+
+@njit(cache=True, inline="always")
+def _fold(lo, hi, with_conductance, P, C, Q, D):
+    for a in range(lo, hi):
+        P[a] += Q[a]
+        if with_conductance:
+            C[a] += D[a]
+
+
 @njit(parallel=True, cache=True, error_model="numpy")
 def conduction(sp, depth, with_conductance, padded):
     """Power padded.P [W] (and conductance padded.C [W/K] if asked; else C is left as it was) into the
@@ -146,7 +226,9 @@ def conduction(sp, depth, with_conductance, padded):
 
     Pairs with i in the top ``depth`` layers are computed; the sums are complete
     for those layers and for the ``reach`` layers below them as far as they
-    couple to the top ones (deeper particles are at 300 K).
+    couple to the top ones (deeper particles are at 300 K). Blocks of ``reach`` layers, even then odd, so that no
+    two threads add to one particle; each layer's terms in the same order whatever the thread count (on one
+    thread, plain loops; in a 1D column, indexed pairs instead of slices).
     """
     # one statement per array, before the prange: writes through a tuple are lost (see .state)
     Tp = padded.T
@@ -158,44 +240,28 @@ def conduction(sp, depth, with_conductance, padded):
     D = padded.D
     L = sp.layer
     block = sp.reach
-    stop = (depth + block + 1) * L  # every cell a pair of the top layers can reach (depth <= nz)
-    for a in prange(stop):
-        P[a] = 0.0
-        Q[a] = 0.0
-        if with_conductance:
-            C[a] = 0.0
-            D[a] = 0.0
+    layers = depth + block + 1  # every layer a pair of the top layers can reach (depth <= nz)
     n_blocks = (depth + block - 1) // block
+    if get_num_threads() == 1:  # the blocks in the threads' order: even, then odd (the same sums, bitwise)
+        _clear(0, layers * L, with_conductance, P, C, Q, D)
+        for phase in range(2):
+            for b in range((n_blocks - phase + 1) // 2):
+                if sp.span == 1:
+                    _sweep_column((2 * b + phase) * block, depth, with_conductance, sp, Tp, kp, Vkp, P, C, Q, D)
+                else:
+                    _sweep_block((2 * b + phase) * block, depth, with_conductance, sp, Tp, kp, Vkp, P, C, Q, D)
+        _fold(0, layers * L, with_conductance, P, C, Q, D)
+        return
+    for la in prange(layers):
+        _clear(la * L, (la + 1) * L, with_conductance, P, C, Q, D)
     for phase in range(2):
         for b in prange((n_blocks - phase + 1) // 2):
-            first = (2 * b + phase) * block
-            for la in range(first, min(depth, first + block)):
-                s = la * L
-                e = s + sp.span
-                n = e - s
-                Ti, ki, Vi, Pi, Ci = Tp[s:e], kp[s:e], Vkp[s:e], P[s:e], C[s:e]
-                for o in range(sp.shifts.size):
-                    d = sp.shifts[o]
-                    g = sp.weights[o]
-                    Tj, kj, Vj = Tp[s + d:e + d], kp[s + d:e + d], Vkp[s + d:e + d]
-                    Qj, Dj = Q[s + d:e + d], D[s + d:e + d]
-                    if with_conductance:
-                        for t in range(n):
-                            c = g * (Vi[t] * Vj[t]) / (ki[t] + kj[t])
-                            f = c * (Tj[t] - Ti[t])
-                            Pi[t] += f
-                            Qj[t] -= f
-                            Ci[t] += c
-                            Dj[t] += c
-                    else:
-                        for t in range(n):
-                            f = g * (Vi[t] * Vj[t]) / (ki[t] + kj[t]) * (Tj[t] - Ti[t])
-                            Pi[t] += f
-                            Qj[t] -= f
-    for a in prange(stop):
-        P[a] += Q[a]
-        if with_conductance:
-            C[a] += D[a]
+            if sp.span == 1:
+                _sweep_column((2 * b + phase) * block, depth, with_conductance, sp, Tp, kp, Vkp, P, C, Q, D)
+            else:
+                _sweep_block((2 * b + phase) * block, depth, with_conductance, sp, Tp, kp, Vkp, P, C, Q, D)
+    for la in prange(layers):
+        _fold(la * L, (la + 1) * L, with_conductance, P, C, Q, D)
 
 
 def conduction_of(sp, T, k, V, removed=None, with_conductance=True, depth=None):

@@ -294,8 +294,8 @@ properties:
         default: 31
         description: "points of craters.nc's radius grid, 0 ... 1.5 w"
   uncertainty:
-    type: object
-    description: "input uncertainty: bands and Sobol' indices (sphablate.study.uncertainty; docs/uncertainty.md)"
+    type: [object, "null"]
+    description: "input uncertainty: bands and Sobol' indices (sphablate.study.uncertainty; docs/uncertainty.md); null: none (Figs 7-10 without the band)"
     additionalProperties: false
     required: [inputs]
     properties:
