@@ -59,10 +59,12 @@ def sweep_figures(run, repeats):
     pairs = run.lattice.n_neighbour_pairs
     figures = {"n_unique_pairs": pairs}
     for label, with_conductance in (("power_only", False), ("with_conductance", True)):
-        t = _median_time(lambda flag=with_conductance: conduction(run.sweep, nz, flag, run.padded), repeats)
+        t = _median_time(lambda flag=with_conductance: conduction(run.sweep, nz, flag, run.padded,
+                                                                  numba.get_num_threads() == 1), repeats)
         figures[f"conduction_{label}_ms"] = t * 1e3
         figures[f"conduction_{label}_unique_pair_updates_per_s"] = pairs / t
-    t = _median_time(lambda: update_properties(run.cfg, run.material.params, nz, run.particles, run.fields, run.sweep,
+    cfg = run.cfg._replace(serial=numba.get_num_threads() == 1)
+    t = _median_time(lambda: update_properties(cfg, run.material.params, nz, run.particles, run.fields, run.sweep,
                                                run.padded), repeats)
     figures["property_update_ms"] = t * 1e3
     return figures

@@ -198,7 +198,7 @@ def paper_run(seed=0):
 def numba_sweep(run, with_conductance):
     """A no-argument function calling the numba sweep on run.padded, as bench_solver.py times it."""
     sp, pd, nz = run.sweep, run.padded, run.lattice.shape[2]
-    return lambda: conduction(sp, nz, with_conductance, pd)
+    return lambda: conduction(sp, nz, with_conductance, pd, numba.get_num_threads() == 1)
 
 
 def c_sweep(lib, run, with_conductance):

@@ -55,11 +55,16 @@ def _shielded_rough_file(path):
 
 
 def _depths_file(path):
-    plan = make_plan(yaml.safe_load((REPO / "config" / "quick.yaml").read_text()), REPO)
+    from snakemake.utils import update_config
+
+    config = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+    update_config(config, yaml.safe_load((REPO / "config" / "quick.yaml").read_text()))
+    plan = make_plan(config, REPO)
     # made-up scalars: this test is about the file format, not the numbers
     values = {"ablation_depth": 1e-7, "depth_phase_explosion": 0.0, "depth_evaporation": 1e-7,
               "peak_surface_temperature": 3000.0, "energy_balance_error": 0.0, "wall_time_s": 1.0, "n_steps": 10.0,
-              "depth_limited_by_box": 0.0}
+              "depth_limited_by_box": 0.0, "discretisation_error": 1e-9, "prediction_converged": 1.0,
+              "spacing_um_simulated": 0.05, "geometry": "column"}
     write_netcdf_atomic(depth_cube(plan, {key: values for key in plan.runs}), path)
 
 

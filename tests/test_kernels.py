@@ -84,7 +84,7 @@ def test_property_update_and_sweep_write_the_fields_they_name(make_scene):
     assert np.array_equal(run.padded.T[index], f.T)
     assert np.array_equal(run.padded.k[index][present], f.k[present])
     assert np.array_equal(run.padded.Vk[index], f.V * f.k)
-    conduction(run.sweep, nz, True, run.padded)
+    conduction(run.sweep, nz, True, run.padded, False)
     P, C = conduction_of(run.sweep, f.T, f.k, f.V, removed=~present)
     assert np.array_equal(run.padded.P[index], P) and np.array_equal(run.padded.C[index], C)
     assert np.abs(P).max() > 0.0 and C.max() > 0.0

@@ -191,10 +191,10 @@ def test_interval_pairs_equal_the_plain_interval_reference(shape, dim, h_over_dx
     sp = plan(lat)
     padded = padded_arrays(sp)
     padded.T[sp.index], padded.k[sp.index], padded.Vk[sp.index] = T, k, V * k
-    copy_mirror_ghosts(sp, sp.nz, padded)
+    copy_mirror_ghosts(sp, sp.nz, padded, False)
     from sphablate.solver.sweep import conduction
 
-    conduction(sp, sp.nz, False, padded)
+    conduction(sp, sp.nz, False, padded, False)
     dielectric_pairs(False, None, mat.params, sp.nz, sp, padded)
     want = reference_interval_conduction(lat, T, k, V, onset, k_d)
     np.testing.assert_allclose(padded.P[sp.index], want, rtol=0, atol=1e-12 * np.abs(want).max())
@@ -240,7 +240,7 @@ def test_mirror_pairs_act_as_ghost_particles_on_a_flat_surface():
     sp = plan(lat)
     padded = padded_arrays(sp)
     padded.T[sp.index], padded.k[sp.index], padded.Vk[sp.index] = T, k, V * k
-    conduction(sp, nz, False, padded)
+    conduction(sp, nz, False, padded, False)
     fields = dict.fromkeys(StepConfig._fields, 0)
     fields.update(nx=1, ny=1, nz=nz, boundary_layers=0)
     offsets, G, _ = lat.stencil

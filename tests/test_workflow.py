@@ -34,7 +34,12 @@ def paper_config():
 
 
 def quick_config():
-    return yaml.safe_load((REPO / "config" / "quick.yaml").read_text())
+    """config/quick.yaml merged over config/config.yaml, as Snakemake merges a --configfile."""
+    from snakemake.utils import update_config
+
+    config = paper_config()
+    update_config(config, yaml.safe_load((REPO / "config" / "quick.yaml").read_text()))
+    return config
 
 
 # --------------------------------------------------------------------------
@@ -82,10 +87,10 @@ def test_paper_plan():
     plan = make_plan(paper_config(), REPO)
     assert plan.study == "paper"
     assert sorted(plan.cards) == sorted(p.stem for p in datasets.card_paths(REPO / "data/experimental"))
-    # 8 fluences each; the full prediction and the paper box on every dataset, no_evaporation for 35 ns; Lutey
-    # 515 nm single and multi share their runs
-    assert len(plan.entries) == 6 * 8 * 2
-    assert len(plan.runs) == 5 * 8 * 2 + 1
+    # 5 datasets, 8 fluences each; the full prediction and the paper box on every dataset, no_evaporation for
+    # 35 ns; Lutey 515 nm single and multi share their runs (4 conditions)
+    assert len(plan.entries) == 5 * 8 * 2 + 8
+    assert len(plan.runs) == 4 * 8 * 2 + 8 + 1
     variants = {(d, v) for d, v in plan.pairs}
     assert ("colina2011_1064nm_35ns", "no_evaporation") in variants
     assert sum(v == "no_evaporation" for _, v in variants) == 1
@@ -177,14 +182,15 @@ def test_dry_run_of_the_paper_study_lists_every_job(tmp_path):
     out = snakemake("-n", "--cores", "2", cwd=work)
     assert out.returncode == 0, out.stderr + out.stdout
     counts = job_counts(out.stdout)
-    # the 81 runs (40 predictions, 40 paper-box readings, the evolution run) and the uncertainty study's nominal
+    # the 73 runs (40 predictions, 32 paper-box readings, the evolution run) and the uncertainty study's nominal
     # predictions at its own fluences in batches of one (condition, variant), one simulate_<batch> job each; the
     # uncertainty study's jobs; then the tables and figures
     config = paper_config()
     plan = make_plan(config, REPO)
     uncertainty = make_uncertainty_plan(config, plan, REPO)
-    jobs = batches([plan, uncertainty], 2)
-    assert sum(len(b.runs) for b in batches([plan], 2)) == 81
+    jobs = [b for b in _study_batches(config, plan) if any(r.key in plan.runs or r.key in uncertainty.runs
+                                                              for r in b.runs)]
+    assert sum(len(b.runs) for b in batches([plan], 2)) == 73
     assert {rule: n for rule, n in counts.items() if rule.startswith("simulate_")} == \
         {f"simulate_{b.name}": 1 for b in jobs}
     parts = {rule: n for rule, n in counts.items() if rule.startswith("uncertainty_") and rule != "uncertainty_collect"}
@@ -192,6 +198,16 @@ def test_dry_run_of_the_paper_study_lists_every_job(tmp_path):
     assert counts["depth_figure"] == 4 and counts["optics_figure"] == 2 and counts["evolution_figure"] == 2
     assert counts["depths"] == counts["metrics"] == counts["optics"] == counts["all"] == 1
     assert counts["uncertainty_collect"] == 1
+
+
+def _study_batches(config, plan, basedir=REPO):
+    """The simulate jobs as workflow/rules/common.smk makes them: every plan's runs, the main study's first."""
+    from sphablate.study import ablation, crater, speed_accuracy, stability
+
+    plans = [plan, ablation.make_ablation_plan(config, plan, basedir), make_uncertainty_plan(config, plan, basedir),
+             speed_accuracy.make_speed_accuracy_plan(config, plan, basedir),
+             stability.make_stability_plan(config, plan, basedir), crater.make_crater_plan(config, plan, basedir)]
+    return batches(plans, int(config.get("run_batches", 2)))
 
 
 def copy_workflow(tmp_path):
@@ -211,12 +227,19 @@ def test_dry_run_picks_up_a_new_card(tmp_path):
     assert out.returncode == 0, out.stderr + out.stdout
     # the synthetic card (515 nm, 10 ns, 6-9 J/cm2) joins the 515nm_10ns condition with
     # 8 fluences of its own (its measured 6 and 9 J/cm2 are the ends of its grid): the batches of
-    # 515nm_10ns/full and /paper_box grow, no other simulate job appears
+    # 515nm_10ns/full and /paper_box grow (and the uncertainty study's nominal predictions of 515nm_10ns)
     counts = job_counts(out.stdout)
     config = paper_config()
-    plan = make_plan(config, REPO)
-    assert sum(n for rule, n in counts.items() if rule.startswith("simulate_")) == len(batches(
-        [plan, make_uncertainty_plan(config, plan, REPO)], 2))
+    plan = make_plan(config, work)
+    uncertainty = make_uncertainty_plan(config, plan, work)
+    assert {rule for rule in counts if rule.startswith("simulate_")} == {
+        f"simulate_{b.name}" for b in _study_batches(config, plan, work)
+        if any(r.key in plan.runs or r.key in uncertainty.runs for r in b.runs)}
+    before = make_plan(config, REPO)
+    grown = {key[:2] for key in plan.runs} - {key[:2] for key in before.runs}
+    assert not grown  # no new (condition, variant): the card's laser is one the study already runs
+    assert {key[:2] for key in set(plan.runs) - set(before.runs)} == {("515nm_10ns", "full"),
+                                                                      ("515nm_10ns", "paper_box")}
     assert "simulate_515nm_10ns_full_0" in counts and "simulate_515nm_10ns_full_1" in counts
 
 

@@ -111,6 +111,7 @@ class Run:
             plume_shielding=phy["plume_shielding"], droplet_absorption=droplet_absorption,
             double_reflection_fraction=scene.double_reflection_fraction,
             held_front=num["phase_explosion_front"] == "held",
+            serial=True,
         )
         # with a d-dimensional measure the particle mass is per unit of the missing lateral extent
         self.cfg = self.cfg._replace(m0=rho0 * lat.particle_measure)
@@ -158,6 +159,8 @@ class Run:
         """
         threads = numba.get_num_threads()
         self.threads = max(1, min(threads, self.lattice.n_particles // MIN_PARTICLES_PER_THREAD))
+        if self.cfg.serial != (self.threads == 1):  # one thread: plain loops instead of parallel regions
+            self.cfg = self.cfg._replace(serial=self.threads == 1)
         switch = self.threads != threads  # setting the count costs ~10 us: only when it changes
         if switch:
             numba.set_num_threads(self.threads)

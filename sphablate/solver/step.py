@@ -50,7 +50,7 @@ depend on the number of threads.
 import math
 from collections import namedtuple
 
-from numba import get_num_threads, njit, prange
+from numba import njit, prange
 
 from ..physics.constants import BOLTZMANN
 from ..physics.laser import time_to_next_pulse, train_fluence_between, train_intensity
@@ -72,6 +72,7 @@ StepConfig = namedtuple(
         "max_dt", "max_dT", "max_mass_fraction", "rho0", "m0", "measure", "area", "divergence_threshold",
         "interval_pairs", "beer_lambert", "mirror_surface", "spacing", "extrapolated_surface", "pulses", "period",
         "max_dt_dark", "plume_shielding", "droplet_absorption", "double_reflection_fraction", "held_front",
+        "serial",
     ],
 )
 
@@ -150,13 +151,13 @@ def update_properties(cfg, p, depth, particles, fields, sp, padded):
     kp = padded.k
     Vkp = padded.Vk
     index = sp.index
-    if get_num_threads() == 1:
+    if cfg.serial:
         for col in range(cfg.nx * cfg.ny):
             _properties_of_column(col, cfg, p, depth, h, mfrac, state, T, k, V, cp, Tp, kp, Vkp, index)
     else:
         for col in prange(cfg.nx * cfg.ny):
             _properties_of_column(col, cfg, p, depth, h, mfrac, state, T, k, V, cp, Tp, kp, Vkp, index)
-    copy_mirror_ghosts(sp, depth, padded)
+    copy_mirror_ghosts(sp, depth, padded, cfg.serial)
 
 
 @njit(cache=True)
@@ -326,7 +327,7 @@ def surface_rates(t, cfg, p, particles, fields, stencil, columns):
     the particles sharing the surface energy (columns.R, mdot, loss, n_shares, share_index, share), and
     the surface power [W] at t added to fields.source (for the step size)."""
     I_t = train_intensity(t, cfg.fluence, cfg.duration, cfg.pulses, cfg.period)
-    if get_num_threads() == 1:
+    if cfg.serial:
         for a in range(columns.number.size):
             _surface_of_column(a, I_t, cfg, p, particles, fields, stencil, columns)
     else:
@@ -500,7 +501,7 @@ def step_limits(dt, with_conductance, cfg, depth, particles, fields, sp, padded,
     col_dt = partials.dt
     col_bad = partials.bad
     index = sp.index
-    if get_num_threads() == 1:
+    if cfg.serial:
         for col in range(cfg.nx * cfg.ny):
             _limits_of_column(col, dt, with_conductance, cfg, depth, state, mfrac, cp, source, P, C, index, col_dt,
                               col_bad)
@@ -600,7 +601,7 @@ def update_enthalpy(dt, cfg, depth, sunk, particles, fields, sp, padded, partial
     col_sink = partials.sink
     col_heated = partials.heated
     index = sp.index
-    if get_num_threads() == 1:
+    if cfg.serial:
         for col in range(cfg.nx * cfg.ny):
             _enthalpy_of_column(col, dt, cfg, depth, sunk, h, mfrac, state, source, P, index, col_sink, col_heated)
     else:
@@ -737,7 +738,7 @@ def advance(t_stop, t_cap, max_steps, cfg, p, sp, particles, fields, stencil, co
                                                p.dielectric_conductivity if cfg.interval_pairs else math.inf,
                                                2.0 if cfg.mirror_surface else 1.0)
         clock.conductance_steps[()] += with_conductance
-        conduction(sp, depth, with_conductance, padded)
+        conduction(sp, depth, with_conductance, padded, cfg.serial)
         if cfg.mirror_surface:
             mirror_surface_pairs(with_conductance, cfg, sp, stencil, columns, padded)
         if cfg.interval_pairs:

@@ -29,8 +29,9 @@ then leaves them out (they cost a third of the sweep).
 
 from collections import namedtuple
 
+import numba
 import numpy as np
-from numba import get_num_threads, njit, prange
+from numba import njit, prange
 
 from .lattice import ACTIVE
 from .state import Padded
@@ -106,16 +107,16 @@ def _ghosts_of_layer(la, sp, Tp, kp, Vkp):
 
 
 @njit(parallel=True, cache=True)
-def copy_mirror_ghosts(sp, layers, padded):
+def copy_mirror_ghosts(sp, layers, padded, serial):
     """Fill the mirror ghosts of T, k and V k in the top ``layers`` layers from their images (none without
-    mirror planes; a plain loop on one thread)."""
+    mirror planes; a plain loop if ``serial``: a run on one thread)."""
     if sp.ghost_dst.size == 0:
         return
     # one statement per array, before the prange: writes through a tuple are lost (see .state)
     Tp = padded.T
     kp = padded.k
     Vkp = padded.Vk
-    if get_num_threads() == 1:
+    if serial:
         for la in range(layers):
             _ghosts_of_layer(la, sp, Tp, kp, Vkp)
     else:
@@ -220,15 +221,16 @@ def _fold(lo, hi, with_conductance, P, C, Q, D):
 
 
 @njit(parallel=True, cache=True, error_model="numpy")
-def conduction(sp, depth, with_conductance, padded):
+def conduction(sp, depth, with_conductance, padded, serial):
     """Power padded.P [W] (and conductance padded.C [W/K] if asked; else C is left as it was) into the
     top layers, from padded.T, k and Vk.
 
     Pairs with i in the top ``depth`` layers are computed; the sums are complete
     for those layers and for the ``reach`` layers below them as far as they
     couple to the top ones (deeper particles are at 300 K). Blocks of ``reach`` layers, even then odd, so that no
-    two threads add to one particle; each layer's terms in the same order whatever the thread count (on one
-    thread, plain loops; in a 1D column, indexed pairs instead of slices).
+    two threads add to one particle; each layer's terms in the same order whatever the thread count (``serial``,
+    a run on one thread: plain loops, as a parallel region costs microseconds even then; in a 1D column, indexed
+    pairs instead of slices).
     """
     # one statement per array, before the prange: writes through a tuple are lost (see .state)
     Tp = padded.T
@@ -242,7 +244,7 @@ def conduction(sp, depth, with_conductance, padded):
     block = sp.reach
     layers = depth + block + 1  # every layer a pair of the top layers can reach (depth <= nz)
     n_blocks = (depth + block - 1) // block
-    if get_num_threads() == 1:  # the blocks in the threads' order: even, then odd (the same sums, bitwise)
+    if serial:  # the blocks in the threads' order: even, then odd (the same sums, bitwise)
         _clear(0, layers * L, with_conductance, P, C, Q, D)
         for phase in range(2):
             for b in range((n_blocks - phase + 1) // 2):
@@ -276,6 +278,7 @@ def conduction_of(sp, T, k, V, removed=None, with_conductance=True, depth=None):
     keep = np.ones(T.size, bool) if removed is None else ~np.asarray(removed)
     padded.k[sp.index[keep]] = k[keep]
     padded.Vk[sp.index[keep]] = V[keep] * k[keep]
-    copy_mirror_ghosts(sp, sp.nz, padded)
-    conduction(sp, sp.nz if depth is None else depth, with_conductance, padded)
+    serial = numba.get_num_threads() == 1
+    copy_mirror_ghosts(sp, sp.nz, padded, serial)
+    conduction(sp, sp.nz if depth is None else depth, with_conductance, padded, serial)
     return padded.P[sp.index], padded.C[sp.index]
