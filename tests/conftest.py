@@ -1,5 +1,7 @@
 """Shared helpers for the solver tests: small scenes that run in well under a second."""
 
+import signal
+
 import pytest
 
 from sphablate.scene import Scene
@@ -12,6 +14,15 @@ _PURE_CONDUCTION = {
     "dielectric_transition": False,
     "heat_loss": False,
 }
+
+
+
+def pytest_configure(config):
+    """Give SIGINT back its default meaning when the suite inherited it ignored (``nohup ... &``, some CI
+    runners): an ignored signal stays ignored across exec, so the children that the signal tests interrupt
+    (``sphablate run``, ``snakemake``) would never see it; a handled one is reset to the default on exec."""
+    if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
+        signal.signal(signal.SIGINT, signal.default_int_handler)
 
 
 @pytest.fixture

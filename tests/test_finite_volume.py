@@ -48,6 +48,6 @@ def test_time_step_is_converged():
 
 
 def test_no_removal_switches_both_mechanisms_off():
-    r = solve_ablation(_column(515, 10, 25.0, 8.0), cell_m=16e-9, removal=False)
+    r = solve_ablation(_column(515, 10, 7.5, 4.0), cell_m=32e-9, removal=False)
     assert r["depth"] == 0.0 and r["evaporation_latent"] == 0.0 and r["ejected"] == 0.0
     assert abs(r["energy_balance_error"]) < 1e-10 * r["absorbed"]

@@ -4,7 +4,8 @@ The test installs Debian's slurm-wlm and munge when missing (apt-get, as root), 
 slurmctld and slurmd for localhost with every file under a temporary folder
 (tests/slurm/localslurm.py), runs the study of tests/slurm/study.yaml once with the local
 executor and once with ``--workflow-profile profiles/slurm`` (the shipped profile,
-unchanged), each in its own copy of the workflow with its own (cold) numba cache, and checks:
+unchanged), each in its own copy of the workflow with its own copy of the session's numba cache (warm
+when the session has compiled the kernels: the test is of the workflow, not of the compile), and checks:
 
 - every SLURM job of the study completed, the simulate jobs asked for the CPUs, memory and
   time that the rule computes from the scene (2 CPUs for the 3D run on 2 numba threads);
@@ -33,6 +34,8 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).parent / "slurm"))
 import localslurm  # noqa: E402
+
+from sphablate import _cache  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 STUDY = "slurmtest"
@@ -95,6 +98,9 @@ def _workflow_copy(dest: Path) -> Path:
     for sub in ("workflow", "profiles", "config", "data"):
         shutil.copytree(ROOT / sub, dest / sub, ignore=ignore)
     shutil.copy2(ROOT / "tests" / "slurm" / "study.yaml", dest / "config" / "slurmtest.yaml")
+    session_cache = Path(_cache.configure_numba_cache())
+    if session_cache.is_dir():  # the rule's numba_cache_dir (.numba_cache) keyed by the same source digest
+        shutil.copytree(session_cache, dest / ".numba_cache" / session_cache.name)
     return dest
 
 

@@ -23,8 +23,8 @@ finest value and the error Roache's conservative GCI for an order that three gri
 confirm: ``3 |d3 - d2| / (r**pb - 1)`` with pb = p clipped to the asymptotic range (Roache 1998,
 Verification and Validation in Computational Science and Engineering, Hermosa, Sec. 5.9: Fs = 3).
 
-Generic maths, used by the speed/accuracy sweep (:mod:`sphablate.study.speed_accuracy`) and the
-convergence of every depth (:mod:`sphablate.study.convergence`).
+Generic maths, used by the speed/accuracy sweep (:mod:`sphablate.study.speed_accuracy`); the
+prediction's own convergence check is :func:`sphablate.prediction.predict`.
 """
 
 from __future__ import annotations

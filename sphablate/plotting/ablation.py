@@ -93,7 +93,7 @@ def ablation_depth_figure(depths: xr.Dataset, groups: dict | None = None, shared
             axes[-1, j].legend(handles, labels, loc="upper center", bbox_to_anchor=(0.5, -0.14 - 0.1 / len(datasets)),
                                ncol=3 if j == 0 else 2, fontsize=8, frameon=False)
         fig.suptitle(f"Ablation study {depths.attrs.get('study', '')}: depth against fluence per variant "
-                     f"(resolution {depths.attrs.get('resolution', '')})", fontsize=11)
+                     "(predictions: 1D columns converged by their own check)", fontsize=11)
         fig.tight_layout(rect=(0, 0, 1, 0.985))
     return fig
 

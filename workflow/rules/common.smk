@@ -1,5 +1,6 @@
 # Config validation, the study plan and helpers shared by the rules.
 
+import functools
 import json
 import os
 
@@ -31,6 +32,7 @@ CRATER = _crater.make_crater_plan(config, PLAN)
 # The input uncertainty (config: uncertainty; rules uncertainty_*): its own jobs, not simulate batches
 # (hundreds of short runs per job, one part file each); None without the section.
 UNCERTAINTY = _uncertainty.make_uncertainty_plan(config, PLAN)
+UNCERTAINTY_JOB_BY_NAME = {job.name: job for job in UNCERTAINTY.jobs} if UNCERTAINTY else {}
 # The simulate jobs: every run of every plan once, the main study's first (workflow/rules/simulate.smk).
 BATCHES = _plan.batches(
     [PLAN, ABLATION, UNCERTAINTY, SPEED_ACCURACY, STABILITY, CRATER], int(config.get("run_batches", 2))
@@ -81,20 +83,26 @@ def ablation_section():
     return config["ablation"]
 
 
-def batch_threads(batch):
-    """numba threads of a batch job: one per particles_per_thread simulated particles, at most config
-    threads[dimension] (sphablate.study.resources.batch_threads)."""
-    return _resources.batch_threads(batch, THREADS, PARTICLES_PER_THREAD)
+BATCH_BY_NAME = {batch.name: batch for batch in BATCHES}
 
 
-def batch_runtime_min(batch):
-    """Runtime [min] requested for a batch job: from its runs' particles, simulated times and threads."""
-    return _resources.batch_runtime_min(batch, batch_threads(batch))
+@functools.cache
+def batch_resources(name):
+    """threads (one per particles_per_thread simulated particles, at most config threads[dimension]),
+    runtime [min] and mem_mb of the batch job ``name`` (sphablate.study.resources), computed once and only
+    for the jobs of the DAG."""
+    batch = BATCH_BY_NAME[name]
+    threads = _resources.batch_threads(batch, THREADS, PARTICLES_PER_THREAD)
+    return {
+        "threads": threads,
+        "runtime": _resources.batch_runtime_min(batch, threads),
+        "mem_mb": _resources.batch_mem_mb(batch),
+    }
 
 
-def batch_mem_mb(batch):
-    """Memory [MB] requested for a batch job: its largest run's (900 MB for the paper box)."""
-    return _resources.batch_mem_mb(batch)
+def batch_resource(name, key):
+    """A rule's callable for one of :func:`batch_resources` (evaluated when the job enters the DAG)."""
+    return lambda wildcards: batch_resources(name)[key]
 
 
 def uncertainty_section():
@@ -122,14 +130,21 @@ def _uncertainty_scenes(job):
     ]
 
 
-def uncertainty_runtime_min(job):
-    """Runtime [min] requested for an uncertainty job: every fluence of the nominal scene, once per design row."""
-    return _resources.repeated_runtime_min(_uncertainty_scenes(job), len(job.samples))
+@functools.cache
+def uncertainty_resources(name):
+    """runtime [min] (every fluence of the nominal scene, once per design row) and mem_mb (its largest run's:
+    1D columns, a few hundred MB) of the uncertainty job ``name``, computed once and only for the DAG's jobs."""
+    job = UNCERTAINTY_JOB_BY_NAME[name]
+    scenes = _uncertainty_scenes(job)
+    return {
+        "runtime": _resources.repeated_runtime_min(scenes, len(job.samples)),
+        "mem_mb": max(_resources.run_mem_mb(scene) for scene in scenes),
+    }
 
 
-def uncertainty_mem_mb(job):
-    """Memory [MB] requested for an uncertainty job: its largest run's (1D columns: a few hundred MB)."""
-    return max(_resources.run_mem_mb(scene) for scene in _uncertainty_scenes(job))
+def uncertainty_resource(name, key):
+    """A rule's callable for one of :func:`uncertainty_resources`."""
+    return lambda wildcards: uncertainty_resources(name)[key]
 
 
 def all_figures():

@@ -20,13 +20,13 @@ for _batch in BATCHES:
         retries: 1
         conda:
             "../envs/sphablate.yaml"
-        threads: batch_threads(_batch)
+        threads: batch_resource(_batch.name, "threads")
         # requested from the scheduler on a cluster (profiles/slurm, docs/cluster.md): runtime and
         # memory estimated from the scenes, one CPU per numba thread
         resources:
-            runtime=batch_runtime_min(_batch),
-            mem_mb=batch_mem_mb(_batch),
-            cpus_per_task=batch_threads(_batch),
+            runtime=batch_resource(_batch.name, "runtime"),
+            mem_mb=batch_resource(_batch.name, "mem_mb"),
+            cpus_per_task=batch_resource(_batch.name, "threads"),
         params:
             # the resolved scenes: a change of config or card changes them and re-runs the batch
             scenes=json.dumps({run.tag: run.scene for run in _batch.runs}, sort_keys=True),

@@ -27,8 +27,8 @@ for _job in UNCERTAINTY.jobs if UNCERTAINTY else []:
             "../envs/sphablate.yaml"
         threads: 1
         resources:
-            runtime=uncertainty_runtime_min(_job),
-            mem_mb=uncertainty_mem_mb(_job),
+            runtime=uncertainty_resource(_job.name, "runtime"),
+            mem_mb=uncertainty_resource(_job.name, "mem_mb"),
             cpus_per_task=1,
         params:
             # the scene, fluences and design rows' overrides of the job (what it runs): a change re-runs it
