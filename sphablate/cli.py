@@ -142,20 +142,38 @@ def _set_threads(n: int) -> None:
     numba.set_num_threads(n)
 
 
+def _check_output(output: str, scene_path: str | None) -> None:
+    """Refuse an output that is the scene file itself or not writable; warn on a name not ending in .nc."""
+    from sphablate.io import check_writable
+
+    if scene_path is not None and Path(output).resolve() == Path(scene_path).resolve():
+        raise InputError(f"-o {output}: is the scene file itself; name a netCDF file (e.g. out.nc)")
+    if not str(output).endswith(".nc"):
+        print(f"sphablate: warning: -o {output}: the output is netCDF; its name does not end in .nc",
+              file=sys.stderr)
+    check_writable(output)
+
+
+def _say_if_compiling() -> None:
+    """Say so, with the expected time, when this run will compile the kernels (the first for these sources)."""
+    from sphablate import _cache
+
+    if not _cache.solver_is_compiled():
+        print(f"sphablate: compiling the solver for this version of the sources (first run only, about "
+              f"{_cache.COMPILE_SECONDS} s on a 2-core machine; then cached in {_cache.configure_numba_cache()})",
+              file=sys.stderr, flush=True)
+
+
 def _cmd_run(args: argparse.Namespace) -> int:
     scene = _load_scene(args.scene, args.set)
     if args.threads is not None:
         _set_threads(args.threads)
-    from sphablate.io import check_writable, write_netcdf_atomic
+    from sphablate.io import write_netcdf_atomic
     from sphablate.solver import simulate
 
-    check_writable(args.output)
-    from sphablate import _cache
-
-    if not args.quiet and not _cache.solver_is_compiled():
-        print(f"sphablate: compiling the solver for this version of the sources (first run only, about "
-              f"{_cache.COMPILE_SECONDS} s on a 2-core machine; then cached in {_cache.configure_numba_cache()})",
-              file=sys.stderr, flush=True)
+    _check_output(args.output, args.scene)
+    if not args.quiet:
+        _say_if_compiling()
     progress = None if args.quiet else Progress(sys.stderr)
     try:
         ds = simulate(scene, progress=progress, check_memory=not args.ignore_memory_limit)
@@ -180,17 +198,12 @@ def _cmd_predict(args: argparse.Namespace) -> int:
         _set_threads(args.threads)
     import json
 
-    from sphablate import _cache
+    from sphablate.io import write_netcdf_atomic
     from sphablate.prediction import predict
 
-    if not _cache.solver_is_compiled():
-        print(f"sphablate: compiling the solver for this version of the sources (first run only, about "
-              f"{_cache.COMPILE_SECONDS} s on a 2-core machine; then cached in {_cache.configure_numba_cache()})",
-              file=sys.stderr, flush=True)
-    from sphablate.io import check_writable, write_netcdf_atomic
-
     if args.output is not None:
-        check_writable(args.output)
+        _check_output(args.output, args.scene)
+    _say_if_compiling()
     result = predict(scene, log=lambda text: print(f"sphablate: {text}", file=sys.stderr, flush=True))
     if args.output is not None:
         write_netcdf_atomic(result.dataset, args.output)

@@ -65,6 +65,36 @@ __all__ = [
 FORMAT = "sphablate-dataset/1"
 DEFAULT_DIR = Path("data/experimental")
 POINTS_COLUMNS = ("fluence_J_cm2", "depth_um", "depth_err_um", "note")
+#: decimals of a fluence [J/cm2] that name the run simulating it: points whose fluences agree to these are one run,
+#: so one point (the one rule of the planner, the points files and the importer; :func:`run_fluence`)
+FLUENCE_DECIMALS = 3
+#: significant digits a points file keeps of a value: more than any digitised figure resolves, and enough that two
+#: values the importer shows as distinct stay distinct
+WRITTEN_DIGITS = 10
+
+
+def run_fluence(fluence: float) -> float:
+    """The fluence [J/cm2] of the run that simulates ``fluence``: rounded to :data:`FLUENCE_DECIMALS`.
+
+    >>> run_fluence(15.0145), run_fluence(14.99998)
+    (15.014, 15.0)
+    """
+    return round(float(fluence), FLUENCE_DECIMALS)
+
+
+def repeated_fluences(fluences) -> list[float]:
+    """The run fluences (:func:`run_fluence`) that more than one of ``fluences`` maps to, sorted."""
+    seen, repeated = set(), set()
+    for f in fluences:
+        key = run_fluence(f)
+        (repeated if key in seen else seen).add(key)
+    return sorted(repeated)
+
+
+def _repeated_message(where: str, repeated: list[float]) -> str:
+    return (f"{where}: more than one point at {', '.join(f'{f:g}' for f in repeated)} J/cm2 (fluences equal to "
+            f"{FLUENCE_DECIMALS} decimals are one run): give repeated measurements as one point (their mean, the "
+            "spread in depth_err_um), or remove the duplicated row")
 AWAITING, DIGITISED, SYNTHETIC = "awaiting digitisation", "digitised", "synthetic"
 POINTS_STATUSES = (AWAITING, DIGITISED, SYNTHETIC)
 PULSE_MODES = ("single", "multi")
@@ -350,7 +380,8 @@ def load_points(path: str | Path) -> pd.DataFrame:
     if not path.is_file():
         raise DatasetError(f"{path}: no such points file")
     rows, problems = [], []
-    with path.open(newline="", encoding="utf-8") as handle:
+    # utf-8-sig: Excel's "CSV UTF-8" starts the file with a byte-order mark
+    with path.open(newline="", encoding="utf-8-sig") as handle:
         reader = csv.reader(handle)
         header = next(reader, None)
         if header is None or tuple(h.strip() for h in header) != POINTS_COLUMNS:
@@ -377,6 +408,9 @@ def load_points(path: str | Path) -> pd.DataFrame:
             if not (math.isnan(err) or err >= 0):
                 problems.append(f"{where}: depth_err_um = {err:g} must be >= 0 or empty")
             rows.append((fluence, depth, err, row[3].strip()))
+    repeated = repeated_fluences(row[0] for row in rows)
+    if repeated:
+        problems.append(_repeated_message(str(path), repeated))
     if problems:
         raise DatasetError(problems)
     import pandas as pd
@@ -392,8 +426,9 @@ def write_points(frame: pd.DataFrame, path: str | Path) -> None:
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(POINTS_COLUMNS)
     for row in frame.itertuples(index=False):
-        err = "" if row.depth_err_um is None or math.isnan(row.depth_err_um) else f"{row.depth_err_um:.6g}"
-        writer.writerow([f"{row.fluence_J_cm2:.6g}", f"{row.depth_um:.6g}", err, row.note])
+        d = WRITTEN_DIGITS
+        err = "" if row.depth_err_um is None or math.isnan(row.depth_err_um) else f"{row.depth_err_um:.{d}g}"
+        writer.writerow([f"{row.fluence_J_cm2:.{d}g}", f"{row.depth_um:.{d}g}", err, row.note])
     write_text_atomic(buffer.getvalue(), path)
 
 
@@ -452,11 +487,6 @@ def check_all(directory: str | Path = DEFAULT_DIR) -> list[dict]:
         if len(outside):
             errors.append(f"{path}: points at {', '.join(f'{f:g}' for f in outside.fluence_J_cm2)} "
                           f"J/cm2 lie far outside fluence_range_J_cm2 {[lo, hi]}")
-        repeated = sorted(set(points.fluence_J_cm2[points.fluence_J_cm2.duplicated()]))
-        if repeated:
-            errors.append(f"{path}: {card.data['points_file']} has more than one point at "
-                          f"{', '.join(f'{f:g}' for f in repeated)} J/cm2: give repeated measurements as one point "
-                          "(their mean, the spread in depth_err_um), or remove the duplicated row")
         d_lo, d_hi = card.accept_depth_um
         implausible = points[(points.depth_um < d_lo) | (points.depth_um > d_hi)]
         if len(implausible):
@@ -484,7 +514,8 @@ def read_wpd(path: str | Path) -> list[tuple[int, float, float]]:
     them are taken as such headers; a line with a number in it is data, and every
     data line must be a pair of numbers (empty lines are skipped), so a malformed
     first row is refused, not taken for a header. A European-locale export (``;``
-    between the cells and a decimal comma, ``7,5;0,05``) is read as such.
+    between the cells and a decimal comma, ``7,5;0,05``), tab-separated cells and
+    quoted cells (``"7.5","0.05"``) are read as such.
 
     Returns
     -------
@@ -528,11 +559,10 @@ def read_wpd(path: str | Path) -> list[tuple[int, float, float]]:
 
 
 def _wpd_cells(line: str) -> list[str]:
-    """The cells of one export line: ``;``-separated with decimal commas if it has a ``;``, else ``,``-separated."""
-    if ";" in line:
-        cells = [c.strip().replace(",", ".") for c in line.split(";")]
-    else:
-        cells = [c.strip() for c in line.split(",")]
+    """The cells of one export line: ``;``- or tab-separated if it has one (then a comma is a decimal comma), else
+    ``,``-separated; quoted cells are unquoted (a comma inside quotes is a decimal comma too)."""
+    delimiter = ";" if ";" in line else "\t" if "\t" in line else ","
+    cells = [c.strip().replace(",", ".") for c in next(csv.reader([line], delimiter=delimiter, skipinitialspace=True))]
     while len(cells) > 2 and cells[-1] == "":
         cells.pop()  # trailing delimiter
     return cells
@@ -613,6 +643,10 @@ def import_wpd(export: str | Path, card: Card, *, fluence_unit: str | None = Non
                             + (" (a slightly negative value is digitising noise: fix the export by hand)"
                                if depth < 0 else ""))
         table.append((fluence, depth, math.nan, label))
+    repeated = repeated_fluences(f for f, *_ in table)
+    if repeated:
+        lines = [str(number) for (number, *_), (f, *_) in zip(rows, table) if run_fluence(f) in repeated]
+        problems.append(_repeated_message(f"{export} (lines {', '.join(lines)})", repeated))
     if problems:
         raise DatasetError(problems)
     import pandas as pd
@@ -622,8 +656,8 @@ def import_wpd(export: str | Path, card: Card, *, fluence_unit: str | None = Non
     frame = frame.reset_index(drop=True)
     if not write:
         return frame
-    existing = load_points(card.points_path) if card.points_path.exists() else None
-    if existing is not None and len(existing) and not replace:
+    existing = load_points(card.points_path) if card.points_path.exists() and not replace else None
+    if existing is not None and len(existing):
         raise DatasetError(f"{card.points_path} already holds {len(existing)} points: "
                            "pass --replace to overwrite them")
     write_points(frame, card.points_path)

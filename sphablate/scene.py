@@ -44,7 +44,18 @@ class _Invalid(Exception):
 
 
 class _Loader(yaml.SafeLoader):
-    """SafeLoader that also reads ``1e-12`` and ``2E5`` as floats (as YAML 1.2 does)."""
+    """SafeLoader that also reads ``1e-12`` and ``2E5`` as floats (as YAML 1.2 does) and refuses a key given
+    twice in one mapping (plain YAML keeps the last silently)."""
+
+    def construct_mapping(self, node, deep=False):
+        seen = set()
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=deep)
+            if key in seen:
+                raise yaml.constructor.ConstructorError(
+                    None, None, f"the key {key!r} appears twice in one mapping (keep one)", key_node.start_mark)
+            seen.add(key)
+        return super().construct_mapping(node, deep=deep)
 
 
 _Loader.add_implicit_resolver(
@@ -229,9 +240,10 @@ SPEC: dict[str, Any] = {
         _Mapping()),
     "laser": {
         "wavelength_nm": Param(515, "laser wavelength", _Number(200, 2000, unit="nm")),
-        "pulse_duration_ns": Param(10, "pulse duration tau", _Number(0, low_open=True, unit="ns")),
-        "fluence_J_cm2": Param(7.5, "pulse fluence over the irradiated area",
-                               _Number(0, unit="J/cm2")),
+        "pulse_duration_ns": Param(10, "pulse duration tau (at most 1 ms: beyond, nothing is nanosecond ablation)",
+                                   _Number(0, 1e6, low_open=True, unit="ns")),
+        "fluence_J_cm2": Param(7.5, "pulse fluence over the irradiated area (at most 10 kJ/cm2, 200x the paper's "
+                               "largest: beyond, the depth bound overflows)", _Number(0, 1e4, unit="J/cm2")),
         "temporal_profile": Param(
             "zhong2024", "Eq. 12 of Zhong et al. 2024 on 0 <= t <= tau, peak at tau/2, "
             "normalised to the fluence", _Choice("zhong2024")),
@@ -734,6 +746,9 @@ class Scene:
         path = Path(path)
         try:
             raw = load_yaml(path.read_text(encoding="utf-8"))
+        except UnicodeDecodeError as exc:
+            raise SceneError(f"{path}: not UTF-8 text (byte 0x{exc.object[exc.start]:02x} at offset {exc.start}); "
+                             "save the file as UTF-8") from None
         except yaml.YAMLError as exc:
             raise SceneError(f"{path}: not valid YAML: " + " ".join(str(exc).split())) from None
         if not isinstance(raw, dict):

@@ -111,6 +111,31 @@ def test_run_missing_scene_returns_2(capsys, tmp_path, fake_solver):
     assert "absent.yaml" in capsys.readouterr().err
 
 
+@pytest.mark.parametrize("content, expected", [
+    (b"laser:\n  fluence_J_cm2: 7.5   # 7.5 J/cm2 over 40 \xb5m\n", "not UTF-8 text (byte 0xb5"),
+    (b"laser: {fluence_J_cm2: 5}\nlaser: {fluence_J_cm2: 6}\n", "the key 'laser' appears twice"),
+    (b"laser: {fluence_J_cm2: 1e308}\n", "laser.fluence_J_cm2 = 1e+308: must be >= 0 and <= 10000"),
+    (b"laser: {pulse_duration_ns: 1e308}\n", "laser.pulse_duration_ns = 1e+308: must be > 0 and <= 1e+06"),
+])
+def test_run_refuses_bad_scene_files_without_a_traceback(capsys, tmp_path, fake_solver, content, expected):
+    scene = tmp_path / "s.yaml"
+    scene.write_bytes(content)
+    out = tmp_path / "out.nc"
+    assert cli.main(["run", str(scene), "-o", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert expected in err and "Traceback" not in err, err
+    assert not out.exists() and fake_solver == []
+
+
+def test_run_refuses_to_overwrite_its_scene_and_warns_on_a_name_without_nc(capsys, scene_file, tmp_path, fake_solver):
+    scene = scene_file()
+    assert cli.main(["run", scene, "-o", scene]) == 2
+    assert "is the scene file itself" in capsys.readouterr().err
+    assert Path(scene).read_text() == "laser:\n  fluence_J_cm2: 7.5\n" and fake_solver == []
+    assert cli.main(["run", scene, "-o", str(tmp_path / "out.h5")]) == 0
+    assert "does not end in .nc" in capsys.readouterr().err
+
+
 @pytest.mark.parametrize("threads", ["0", "100000"])
 def test_run_bad_threads_returns_2(capsys, scene_file, tmp_path, fake_solver, threads):
     out = tmp_path / "out.nc"

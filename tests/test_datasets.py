@@ -260,3 +260,42 @@ def test_data_check_refuses_depths_that_are_clearly_in_nm(data_dir):
     _points(data_dir, [(12.9, 400.0), (17.4, 0.8)])
     with pytest.raises(DatasetError, match=r"depths 400 um .* outside the card's accept_depth_um \[0.0, 10.0\]"):
         datasets.check_all(data_dir)
+
+
+@pytest.mark.parametrize("text", ["12.9\t0.6\n13.5\t0.62\n", '"12.9","0.6"\n"13.5","0.62"\n',
+                                  '"12,9";"0,6"\n"13,5";"0,62"\n', '"12,9","0,6"\n"13,5","0,62"\n'])
+def test_read_wpd_takes_tabs_and_quoted_cells(tmp_path, text):
+    export = tmp_path / "wpd.csv"
+    export.write_text(text)
+    assert [(x, y) for _, x, y in datasets.read_wpd(export)] == [(12.9, 0.6), (13.5, 0.62)]
+
+
+def test_points_file_with_a_byte_order_mark_is_read(tmp_path):
+    """Excel's "CSV UTF-8" starts the file with U+FEFF."""
+    path = tmp_path / "p.csv"
+    path.write_text("\ufefffluence_J_cm2,depth_um,depth_err_um,note\n1.5,0.25,,\n", encoding="utf-8")
+    assert datasets.load_points(path)["depth_um"].tolist() == [0.25]
+
+
+def test_two_points_on_one_run_are_refused_by_the_importer_the_points_file_and_the_plan(data_dir, tmp_path):
+    """One rule (fluences equal to 3 decimals are one run) in all three places; written values keep the digits shown."""
+    from sphablate.study.plan import StudyError, make_plan
+
+    card = datasets.load_card(data_dir / "colina2011_1064nm_35ns.yaml")
+    export = write_export(tmp_path / "wpd.csv", "14.99998,0.5\n15.00003,0.52\n20,0.7\n")
+    for write in (False, True):  # --dry-run refuses as the import does
+        with pytest.raises(DatasetError, match=r"lines 1, 2\).*more than one point at 15 J/cm2"):
+            datasets.import_wpd(export, card, write=write)
+    assert datasets.load_points(card.points_path).empty
+    card.points_path.write_text("fluence_J_cm2,depth_um,depth_err_um,note\n14.99998,0.5,,\n15.00003,0.52,,\n")
+    with pytest.raises(DatasetError, match="more than one point at 15 J/cm2"):
+        datasets.load_points(card.points_path)
+    with pytest.raises(DatasetError, match="more than one point at 15 J/cm2"):
+        datasets.check_all(data_dir)
+    config = {"study": "t", "datasets_dir": str(data_dir), "fluence_points": 2, "scene": {},
+              "variants": {"full": {}}, "datasets": {"select": ["colina2011_1064nm_35ns"]}}
+    with pytest.raises((DatasetError, StudyError), match="more than one point at 15 J/cm2"):
+        make_plan(config)
+    frame = datasets.import_wpd(write_export(tmp_path / "ok.csv", "14.99998,0.5\n20,0.7\n"), card, replace=True)
+    assert datasets.load_points(card.points_path)["fluence_J_cm2"].tolist() == frame["fluence_J_cm2"].tolist() \
+        == [14.99998, 20.0]

@@ -54,7 +54,7 @@ four_decimals = st.integers(min_value=55000, max_value=95000).map(lambda n: n / 
 
 
 @settings(max_examples=60, deadline=None)
-@given(st.lists(st.one_of(fluence, four_decimals), min_size=1, max_size=6))
+@given(st.lists(st.one_of(fluence, four_decimals), min_size=1, max_size=6, unique_by=simulated_fluence))
 def test_every_measured_point_finds_its_run(tmp_path_factory, fluences):
     plan = _plan(tmp_path_factory.mktemp("fluences"), fluences)
     run_fluences = {run.fluence for run in plan.runs.values() if run.variant == "full"}

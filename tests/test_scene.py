@@ -122,10 +122,10 @@ def test_equality(defaults):
 
 
 @pytest.mark.parametrize("updates, fragments", [
-    ({"laser.fluence_J_cm2": -1}, ["laser.fluence_J_cm2 = -1: must be >= 0 (J/cm2)"]),
+    ({"laser.fluence_J_cm2": -1}, ["laser.fluence_J_cm2 = -1: must be >= 0 and <= 10000 (J/cm2)"]),
     ({"laser.wavelength_nm": 150}, ["laser.wavelength_nm = 150", ">= 200", "<= 2000"]),
     ({"laser.wavelength_nm": 2500}, ["laser.wavelength_nm = 2500", "<= 2000"]),
-    ({"laser.pulse_duration_ns": 0}, ["laser.pulse_duration_ns = 0", "> 0 (ns)"]),
+    ({"laser.pulse_duration_ns": 0}, ["laser.pulse_duration_ns = 0", "> 0 and <= 1e+06 (ns)"]),
     ({"laser.temporal_profile": "gauss"}, ["laser.temporal_profile = \"gauss\"", "zhong2024"]),
     ({"laser.spatial_profile": "airy"}, ["laser.spatial_profile = \"airy\"", "flat", "gaussian", "top_hat"]),
     ({"laser.solid_reflectivity": 1.0}, ["laser.solid_reflectivity = 1.0", "< 1"]),

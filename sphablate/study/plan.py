@@ -44,7 +44,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sphablate.datasets import Card, load_cards
+from sphablate.datasets import FLUENCE_DECIMALS, Card, load_cards, run_fluence
 from sphablate.scene import Scene, SceneError
 from sphablate.scene import merge as _merge
 from sphablate.scene import undot as _undot
@@ -55,7 +55,6 @@ __all__ = [
     "fluence_grid", "fluence_tag", "make_plan", "parse_fluence_tag", "simulated_fluence",
 ]
 
-FLUENCE_DECIMALS = 3
 EVOLUTION = "evolution"
 _TAG = re.compile(rf"^F(\d+)p(\d{{{FLUENCE_DECIMALS}}})$")
 _NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_-]*$")
@@ -71,11 +70,13 @@ class StudyError(ValueError):
 
 
 def simulated_fluence(fluence: float) -> float:
-    """The fluence [J/cm2] of the run that simulates ``fluence``: rounded to :data:`FLUENCE_DECIMALS`.
+    """The fluence [J/cm2] of the run that simulates ``fluence`` (:func:`sphablate.datasets.run_fluence`: rounded
+    to :data:`FLUENCE_DECIMALS`), refusing a fluence that is not a positive number.
 
     The one rule that maps a fluence (a grid point, a measured point, a configured value) to its
     run: the planner makes the run at this value, ``depths.nc`` records it for every measured point
-    (``measured_run_fluence``) and the metrics look the run up by that recorded value.
+    (``measured_run_fluence``) and the metrics look the run up by that recorded value; a points file
+    or an import with two points on one run is refused by the same rule.
 
     >>> simulated_fluence(15.0145), simulated_fluence(12.9)
     (15.014, 12.9)
@@ -83,7 +84,7 @@ def simulated_fluence(fluence: float) -> float:
     fluence = float(fluence)
     if not (math.isfinite(fluence) and fluence > 0):
         raise StudyError(f"fluence {fluence!r} must be a positive number")
-    return round(fluence, FLUENCE_DECIMALS)
+    return run_fluence(fluence)
 
 
 def fluence_tag(fluence: float) -> str:
