@@ -364,15 +364,10 @@ def build_parser() -> argparse.ArgumentParser:
                "  sphablate run scene.yaml -o out.nc --quiet --threads 2",
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    run.add_argument("scene", metavar="SCENE.yaml", help="scene file (partial scenes are "
-                     "completed with the defaults; see `sphablate scene --defaults`)")
+    _add_scene_arguments(run)
     run.add_argument("-o", "--output", required=True, type=Path, metavar="OUT.nc",
                      help="NetCDF file to write (parent directories are created)")
-    run.add_argument("--set", action="append", default=[], type=_assignment,
-                     metavar="KEY=VALUE", help=_SET_HELP)
     run.add_argument("--quiet", action="store_true", help="no progress display and no summary")
-    run.add_argument("--threads", type=int, metavar="N",
-                     help="numba threads, 1 <= N <= NUMBA_NUM_THREADS (default: numba's)")
     run.add_argument("--ignore-memory-limit", action="store_true",
                      help="run even when the estimated memory exceeds this machine's (refused by default)")
     run.set_defaults(func=_cmd_run)
@@ -392,18 +387,23 @@ def build_parser() -> argparse.ArgumentParser:
                "  sphablate predict scene.yaml -o prediction.nc",
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    pred.add_argument("scene", metavar="SCENE.yaml", help="scene file (partial scenes are completed with the "
-                      "defaults; see `sphablate scene --defaults`)")
-    pred.add_argument("--set", action="append", default=[], type=_assignment, metavar="KEY=VALUE", help=_SET_HELP)
+    _add_scene_arguments(pred)
     pred.add_argument("--json", action="store_true", help="print one JSON object (depth_um, "
                       "discretisation_error_um, geometry, spacing_um, converged, ...) on stdout")
     pred.add_argument("-o", "--output", type=Path, metavar="OUT.nc",
                       help="also write the finest run with the refinement as a NetCDF file")
-    pred.add_argument("--threads", type=int, metavar="N",
-                      help="numba threads, 1 <= N <= NUMBA_NUM_THREADS (default: numba's)")
     pred.set_defaults(func=_cmd_predict)
     _add_data_commands(commands)
     return parser
+
+
+def _add_scene_arguments(parser: argparse.ArgumentParser) -> None:
+    """The arguments every command that simulates a scene takes: the scene file, --set, --threads."""
+    parser.add_argument("scene", metavar="SCENE.yaml", help="scene file (partial scenes are completed with the "
+                        "defaults; see `sphablate scene --defaults`)")
+    parser.add_argument("--set", action="append", default=[], type=_assignment, metavar="KEY=VALUE", help=_SET_HELP)
+    parser.add_argument("--threads", type=int, metavar="N",
+                        help="numba threads, 1 <= N <= NUMBA_NUM_THREADS (default: numba's)")
 
 
 def _input_errors() -> tuple[type[BaseException], ...]:

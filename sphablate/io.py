@@ -8,6 +8,7 @@ import glob
 import os
 import secrets
 import signal
+import tempfile
 import threading
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -175,6 +176,13 @@ def check_writable(path: str | os.PathLike) -> None:
         raise NotADirectoryError(errno.ENOTDIR, "a parent of the output is a file, not a directory", str(parent))
     if not os.access(parent, os.W_OK | os.X_OK):
         raise PermissionError(errno.EACCES, "no permission to write in this directory", str(parent))
+    # os.access says yes to root everywhere (/proc, a read-only mount): create and remove a file to be sure
+    try:
+        with tempfile.NamedTemporaryFile(dir=parent, prefix=".sphablate-probe-", suffix=".part"):
+            pass
+    except OSError as exc:
+        raise PermissionError(exc.errno or errno.EACCES, f"cannot create a file in this directory "
+                              f"({exc.strerror or exc})", str(parent)) from None
 
 
 def write_text_atomic(text: str, path: str | os.PathLike) -> None:

@@ -276,6 +276,9 @@ def test_run_reports_a_failed_simulation_with_exit_1(tmp_path, monkeypatch, caps
 @pytest.mark.parametrize("output, message", [
     (lambda tmp: tmp, "is a directory, not a file name"),
     (lambda tmp: tmp / "scene.yaml" / "out.nc", "a parent of the output is a file"),
+    # os.access says yes to root here; only creating a file there tells
+    pytest.param(lambda tmp: Path("/proc/sphablate-test.nc"), "cannot create a file in this directory",
+                 marks=pytest.mark.skipif(not Path("/proc/self").is_dir(), reason="needs Linux /proc")),
 ])
 def test_run_refuses_an_unwritable_output_before_any_work(scene_file, tmp_path, fake_solver, capsys, output,
                                                           message):

@@ -173,6 +173,16 @@ def _sweep_column(first, depth, with_conductance, sp, Tp, kp, Vkp, P, C, Q, D):
 
 
 @njit(cache=True, inline="always")
+def _sweep_layers(first, depth, with_conductance, sp, Tp, kp, Vkp, P, C, Q, D):
+    """The pair terms of one block of layers: indexed pairs in a 1D column (:func:`_sweep_column`), sliced rows
+    elsewhere (:func:`_sweep_block`)."""
+    if sp.span == 1:
+        _sweep_column(first, depth, with_conductance, sp, Tp, kp, Vkp, P, C, Q, D)
+    else:
+        _sweep_block(first, depth, with_conductance, sp, Tp, kp, Vkp, P, C, Q, D)
+
+
+@njit(cache=True, inline="always")
 def _sweep_block(first, depth, with_conductance, sp, Tp, kp, Vkp, P, C, Q, D):
     """The pair terms of the layers ``first`` ... ``first + reach - 1`` (below ``depth``) of :func:`conduction`
     (the arrays as for :func:`_ghosts_of_layer`)."""
@@ -248,20 +258,14 @@ def conduction(sp, depth, with_conductance, padded, serial):
         _clear(0, layers * L, with_conductance, P, C, Q, D)
         for phase in range(2):
             for b in range((n_blocks - phase + 1) // 2):
-                if sp.span == 1:
-                    _sweep_column((2 * b + phase) * block, depth, with_conductance, sp, Tp, kp, Vkp, P, C, Q, D)
-                else:
-                    _sweep_block((2 * b + phase) * block, depth, with_conductance, sp, Tp, kp, Vkp, P, C, Q, D)
+                _sweep_layers((2 * b + phase) * block, depth, with_conductance, sp, Tp, kp, Vkp, P, C, Q, D)
         _fold(0, layers * L, with_conductance, P, C, Q, D)
         return
     for la in prange(layers):
         _clear(la * L, (la + 1) * L, with_conductance, P, C, Q, D)
     for phase in range(2):
         for b in prange((n_blocks - phase + 1) // 2):
-            if sp.span == 1:
-                _sweep_column((2 * b + phase) * block, depth, with_conductance, sp, Tp, kp, Vkp, P, C, Q, D)
-            else:
-                _sweep_block((2 * b + phase) * block, depth, with_conductance, sp, Tp, kp, Vkp, P, C, Q, D)
+            _sweep_layers((2 * b + phase) * block, depth, with_conductance, sp, Tp, kp, Vkp, P, C, Q, D)
     for la in prange(layers):
         _fold(la * L, (la + 1) * L, with_conductance, P, C, Q, D)
 
