@@ -285,3 +285,18 @@ def test_synthetic_dataset_reaches_depths_and_metrics(tmp_path):
     # re-running is a no-op
     again = snakemake(*targets, "-n", "--cores", "2", "--configfile", "config/synthetic.yaml", cwd=work)
     assert again.returncode == 0 and "Nothing to be done" in again.stdout + again.stderr
+
+
+def test_a_schema_error_names_its_key_path():
+    from sphablate.study.plan import StudyError, check_config
+
+    config = quick_config()
+    config["ablation"]["extra_fluences"] = {"colina2011_1064nm_35ns": [-1.0]}
+    config["fluence_points"] = "eight"
+    with pytest.raises(StudyError) as error:
+        check_config(config, REPO / "workflow" / "schemas" / "config.schema.yaml")
+    lines = str(error.value).splitlines()
+    assert any(line.startswith("config ablation.extra_fluences.colina2011_1064nm_35ns[0] = -1.0: ") for line in lines)
+    assert any(line.startswith('config fluence_points = "eight": ') for line in lines), lines
+    check_config(quick_config(), REPO / "workflow" / "schemas" / "config.schema.yaml")  # the shipped configs pass
+    check_config(paper_config(), REPO / "workflow" / "schemas" / "config.schema.yaml")

@@ -16,6 +16,8 @@ from sphablate.study import speed_accuracy as _speed_accuracy
 from sphablate.study import stability as _stability
 from sphablate.study import uncertainty as _uncertainty
 
+# every schema violation named by its key path first; then Snakemake's validate fills the schema's defaults
+_plan.check_config(config, os.path.join(workflow.basedir, "workflow", "schemas", "config.schema.yaml"))
 validate(config, schema="../schemas/config.schema.yaml")
 
 # The study expanded into runs (sphablate.study.make_plan reads the dataset cards and points).
