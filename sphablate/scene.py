@@ -797,7 +797,8 @@ class Scene:
                 f"pulse={laser['pulse_duration_ns']:g} ns)")
 
     def scope_warnings(self) -> list[str]:
-        """One message per laser parameter outside :data:`VALIDATED_RANGES` (empty when inside).
+        """One message per laser parameter outside :data:`VALIDATED_RANGES`, per roughness the V-groove model
+        cannot describe and per key that is set but ignored (empty when none).
 
         >>> Scene.from_dict({"laser": {"wavelength_nm": 355}}).scope_warnings()[0][:47]
         'laser.wavelength_nm = 355 nm is outside 515-106'
@@ -822,6 +823,12 @@ class Scene:
             notes.append(f"the roughness profile's spacing RSm = {spacing:g} um is below twice the wavelength "
                          f"({wavelength_um:g} um): the V-groove model of physics.surface_roughness_um is geometric "
                          "optics, for asperities larger than the wavelength; the absorption it gives is not reliable")
+        if self.get("laser.repetition_rate_kHz") is not None and self.get("laser.pulses") == 1:
+            notes.append(f"laser.repetition_rate_kHz = {self.get('laser.repetition_rate_kHz'):g} kHz is ignored: "
+                         "laser.pulses = 1 (a train needs pulses > 1)")
+        if self.get("physics.roughness_spacing_um") is not None and ra == 0:
+            notes.append(f"physics.roughness_spacing_um = {self.get('physics.roughness_spacing_um'):g} um is ignored: "
+                         "physics.surface_roughness_um = 0 (a smooth surface)")
         return notes
 
     # derived quantities --------------------------------------------------

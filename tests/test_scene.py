@@ -307,3 +307,12 @@ def test_auto_spacing_is_recorded_by_the_run():
     assert ds.attrs["spacing_um_simulated"] == pytest.approx(0.2)
     assert ds.attrs["spacing_choice"].startswith("spacing auto: 0.2 um")
     assert Scene.from_dict(__import__("yaml").safe_load(ds.attrs["scene"])) == scene  # as given, repeatable
+
+
+@pytest.mark.parametrize("updates, note", [
+    ({"laser": {"repetition_rate_kHz": 10.0}}, "laser.repetition_rate_kHz = 10 kHz is ignored: laser.pulses = 1"),
+    ({"physics": {"roughness_spacing_um": 6.67}}, "physics.roughness_spacing_um = 6.67 um is ignored"),
+])
+def test_a_key_set_but_ignored_is_noted(updates, note):
+    assert any(w.startswith(note) for w in Scene.from_dict(updates).scope_warnings())
+    assert not any("ignored" in w for w in Scene.defaults().scope_warnings())
