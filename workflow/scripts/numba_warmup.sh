@@ -22,7 +22,8 @@ warm() {
     [ -e "$stamp" ] && return 0
     local tmp
     tmp="$(mktemp -d)"
-    echo 'domain: {dimension: 1, size_um: [1.0], spacing_um: 0.2}' > "$tmp/scene.yaml"
+    # deep enough for the removal front to stay clear of the sink (no box-bottom warning in the first job's log)
+    echo 'domain: {dimension: 1, size_um: [4.0], spacing_um: 0.2}' > "$tmp/scene.yaml"
     SPHABLATE_CACHE_DIR="$cache" sphablate run "$tmp/scene.yaml" -o "$tmp/warm.nc" --quiet --threads 1 \
         --set laser.pulse_duration_ns=0.5 --set laser.fluence_J_cm2=5
     rm -rf "$tmp"
