@@ -1,7 +1,7 @@
 """The netCDF files sphablate writes pass a CF-1.8 check, and cf-xarray finds their coordinates.
 
 One file of each kind: a run (`sphablate run`), the depth cube (`depths.nc`, also the ablation
-cube), the optics and property tables. The check is the CF Checker (`cfchecks`, cfchecker on
+cube), the uncertainty study's `uncertainty.nc`, the optics and property tables. The check is the CF Checker (`cfchecks`, cfchecker on
 PyPI; it needs the UDUNITS-2 library) against the CF standard-name table that the IOOS
 compliance-checker package ships (no network here). The area-type and region tables are empty
 stand-ins: no file uses an area type or a standard region name, so they decide nothing.
@@ -68,6 +68,25 @@ def _depths_file(path):
     write_netcdf_atomic(depth_cube(plan, {key: values for key in plan.runs}), path)
 
 
+def _uncertainty_file(path):
+    """uncertainty.nc of a tiny design (4 band rows, N = 2 Saltelli rows of one varied input, one fluence)."""
+    from snakemake.utils import update_config
+
+    from sphablate.study import uncertainty as uq
+
+    config = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+    update_config(config, yaml.safe_load((REPO / "config" / "quick.yaml").read_text()))
+    config["fluence_points"] = 1
+    config["uncertainty"].update(band_samples=4, sobol_base_samples=2, fluence_points=1, extra_fluences={},
+                                 datasets=["lutey2013_1064nm_0p5ns"],
+                                 inputs={"R": {"key": "laser.solid_reflectivity", "source": "a bound",
+                                               "distribution": {"name": "uniform", "lower": 0.6,
+                                                                "upper": "material"}}})
+    plan = uq.make_uncertainty_plan(config, basedir=REPO)
+    (job,) = plan.jobs
+    write_netcdf_atomic(uq.collect_uncertainty(plan, {job: uq.run_job(uq.job_params(plan, job), [0.1])}), path)
+
+
 def _optics_file(path):
     write_netcdf_atomic(optics_table(materials.load("aluminium"), wavelengths_nm=(515, 532, 1064)), path)
 
@@ -77,7 +96,7 @@ def _property_file(path):
 
 
 KINDS = {"run": _run_file, "crater_train": _crater_train_file, "shielded_rough_run": _shielded_rough_file,
-         "depths": _depths_file, "optics": _optics_file,
+         "depths": _depths_file, "uncertainty": _uncertainty_file, "optics": _optics_file,
          "properties": _property_file}
 
 

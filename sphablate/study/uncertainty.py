@@ -497,7 +497,7 @@ def run_job(params: str, spacings_um, progress=None):
                          f"{values['ablation_depth'][i, k]:.4g} um")
     data = {name: (("sample", "fluence"), values[name], {"units": u, "long_name": ln})
             for name, (u, ln) in RUN_OUTPUTS.items()}
-    coords = {"sample": ("sample", np.asarray(spec["samples"], dtype=np.int32), {"long_name": "design row"}),
+    coords = {"sample": ("sample", np.asarray(spec["samples"], dtype=np.int32), {"long_name": "design row", "units": "1"}),
               "fluence": ("fluence", np.asarray(spec["fluences"], float),
                           {"units": "J/cm2", "long_name": "laser fluence"})}
     coords["spacing"] = ("fluence", np.asarray(spacings_um, float) * 1e-6,
@@ -631,7 +631,7 @@ def collect_uncertainty(plan: UncertaintyPlan, parts: dict):
     data["unit_sample"] = (("sample", "input"), plan.unit,
                            {"units": "1", "long_name": "unit-cube coordinates of the design row (NaN: nominal)"})
     coords = {
-        "sample": ("sample", np.arange(n_s, dtype=np.int32), {"long_name": "design row"}),
+        "sample": ("sample", np.arange(n_s, dtype=np.int32), {"long_name": "design row", "units": "1"}),
         "design": ("sample", plan.design.astype(str), {"long_name": "nominal | band (scrambled Sobol' points) | "
                                                       "saltelli (SALib design for the indices)"}),
         "dataset": ("dataset", datasets, {"long_name": "dataset id"}),
