@@ -10,6 +10,7 @@ depth capped by the box) are printed as ``sphablate: warning:`` lines.
 from __future__ import annotations
 
 import argparse
+import math
 import signal
 import sys
 import time
@@ -189,6 +190,14 @@ def _cmd_run(args: argparse.Namespace) -> int:
               file=sys.stderr)
         print(f"model: {ds.attrs['dimension_simulated']}D, {ds.attrs['n_particles']} particles; "
               f"{ds.attrs['reduction']}", file=sys.stderr)
+        if "shielding_onset_time" in ds:
+            from sphablate.solver.output import SHIELDING_ONSET_TRANSMISSION
+
+            onset = float(ds["shielding_onset_time"])
+            print(f"plume shielding: began at {onset * 1e9:.2f} ns, incident intensity "
+                  f"{float(ds['shielding_onset_intensity']) * 1e-13:.3g} GW/cm2" if math.isfinite(onset) else
+                  f"plume shielding: did not begin (the transmission on the axis stayed above "
+                  f"{SHIELDING_ONSET_TRANSMISSION:g})", file=sys.stderr)
     return EXIT_OK
 
 
