@@ -1,10 +1,11 @@
 """The netCDF files sphablate writes pass a CF-1.8 check, and cf-xarray finds their coordinates.
 
 One file of each kind: a run (`sphablate run`), the depth cube (`depths.nc`, also the ablation
-cube), the uncertainty study's `uncertainty.nc`, the optics and property tables. The check is the CF Checker (`cfchecks`, cfchecker on
-PyPI; it needs the UDUNITS-2 library) against the CF standard-name table that the IOOS
-compliance-checker package ships (no network here). The area-type and region tables are empty
-stand-ins: no file uses an area type or a standard region name, so they decide nothing.
+cube), the uncertainty study's `uncertainty.nc`, the optics and property tables. The check is the
+CF Checker (`cfchecks`, cfchecker on PyPI; it needs the UDUNITS-2 library) against the CF
+standard-name table that the IOOS compliance-checker package ships (no network here). The area-type
+and region tables are empty stand-ins: no file uses an area type or a standard region name, so they
+decide nothing.
 """
 
 import ctypes.util

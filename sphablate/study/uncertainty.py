@@ -497,7 +497,8 @@ def run_job(params: str, spacings_um, progress=None):
                          f"{values['ablation_depth'][i, k]:.4g} um")
     data = {name: (("sample", "fluence"), values[name], {"units": u, "long_name": ln})
             for name, (u, ln) in RUN_OUTPUTS.items()}
-    coords = {"sample": ("sample", np.asarray(spec["samples"], dtype=np.int32), {"long_name": "design row", "units": "1"}),
+    coords = {"sample": ("sample", np.asarray(spec["samples"], dtype=np.int32),
+                         {"long_name": "design row", "units": "1"}),
               "fluence": ("fluence", np.asarray(spec["fluences"], float),
                           {"units": "J/cm2", "long_name": "laser fluence"})}
     coords["spacing"] = ("fluence", np.asarray(spacings_um, float) * 1e-6,
