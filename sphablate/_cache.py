@@ -54,8 +54,9 @@ def configure_numba_cache():
     return folder
 
 
-#: measured first compilation of the solver's kernels on this project's 2-core machine (numba 0.68) [s]
-COMPILE_SECONDS = 60
+#: measured first compilation of the solver's kernels on this project's 2-core machine (numba 0.68): 87 s of an
+#: 90 s first `sphablate run` of a 1D scene from an empty cache, idle AMD EPYC, 2026-12-18 [s]
+COMPILE_SECONDS = 90
 
 
 def solver_is_compiled(folder=None):
