@@ -10,11 +10,12 @@
 # set slurm_partition and, where the site wants one, slurm_account; see docs/cluster.md.
 # Tested against a real single-node SLURM 22.05 without accounting (tests/test_slurm.py).
 
-# Executor: submit each job with sbatch (the `scene` rule stays on the login node: localrules).
+# Executor: submit each job with sbatch (this workflow declares no local rules).
 executor: slurm
-# At most this many jobs queued or running at once (the paper study has 41 runs).
+# At most this many jobs queued or running at once (the paper study has 85 jobs: 28 simulate batches,
+# 44 uncertainty parts and 13 collection and figure jobs; snakemake -n lists them).
 jobs: 50
-# Cores for the local rules (scene) on the login node.
+# Cores for local rules on the login node (none in this workflow).
 local-cores: 1
 # Re-run jobs whose output was left incomplete by an interrupted run, instead of stopping.
 rerun-incomplete: true
