@@ -299,3 +299,13 @@ def test_two_points_on_one_run_are_refused_by_the_importer_the_points_file_and_t
     frame = datasets.import_wpd(write_export(tmp_path / "ok.csv", "14.99998,0.5\n20,0.7\n"), card, replace=True)
     assert datasets.load_points(card.points_path)["fluence_J_cm2"].tolist() == frame["fluence_J_cm2"].tolist() \
         == [14.99998, 20.0]
+
+
+def test_a_copied_card_carries_no_trace_of_the_old_id(tmp_path):
+    """docs/workflow.md starts a new dataset by copying a card and setting its id and points_file: nothing else in
+    the copy may still name the old dataset (a header comment once did)."""
+    for path in datasets.card_paths(DATA):
+        old_id = datasets.load_card(path).id
+        copy = path.read_text(encoding="utf-8").replace(f"id: {old_id}\n", "id: newid\n")
+        copy = copy.replace(f"points_file: {old_id}.csv", "points_file: newid.csv")  # the fields the docs name
+        assert old_id not in copy, (path, [line for line in copy.splitlines() if old_id in line])

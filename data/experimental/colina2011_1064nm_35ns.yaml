@@ -1,6 +1,6 @@
 # Dataset card (format: sphablate/datasets.py). Validate with: sphablate data check
 # Measured points go in the CSV named by points_file; add them with
-#   sphablate data import-wpd EXPORT.csv --dataset colina2011_1064nm_35ns
+#   sphablate data import-wpd EXPORT.csv --dataset ID    (ID: this card's id below)
 format: sphablate-dataset/1
 id: colina2011_1064nm_35ns
 title: "Colina et al. 2011: 1064 nm Nd:YAG, 35 ns, single pulse"

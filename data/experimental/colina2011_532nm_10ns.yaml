@@ -1,6 +1,6 @@
 # Dataset card (format: sphablate/datasets.py). Validate with: sphablate data check
 # Measured points go in the CSV named by points_file; add them with
-#   sphablate data import-wpd EXPORT.csv --dataset colina2011_532nm_10ns
+#   sphablate data import-wpd EXPORT.csv --dataset ID    (ID: this card's id below)
 format: sphablate-dataset/1
 id: colina2011_532nm_10ns
 title: "Colina et al. 2011: 532 nm Nd:YVO4, 10 ns, single pulse"

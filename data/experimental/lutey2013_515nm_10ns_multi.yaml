@@ -1,6 +1,6 @@
 # Dataset card (format: sphablate/datasets.py). Validate with: sphablate data check
 # Measured points go in the CSV named by points_file; add them with
-#   sphablate data import-wpd EXPORT.csv --dataset lutey2013_515nm_10ns_multi
+#   sphablate data import-wpd EXPORT.csv --dataset ID    (ID: this card's id below)
 format: sphablate-dataset/1
 id: lutey2013_515nm_10ns_multi
 title: "Lutey et al. 2013: 515 nm, 10 ns, multi-pulse average (low scan speed)"
