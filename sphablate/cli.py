@@ -445,6 +445,19 @@ def _print_warning(message, category, filename, lineno, file=None, line=None):
         _show_python_warning(message, category, filename, lineno, file, line)
 
 
+def _signal_in_chain(exc: BaseException):
+    """KeyboardInterrupt or _Terminated when one of them caused ``exc`` (numba's runtime turns an interrupt that
+    arrives inside its callbacks into a SystemError whose cause is the interrupt); else None."""
+    seen = set()
+    while exc is not None and id(exc) not in seen:
+        seen.add(id(exc))
+        for kind in (KeyboardInterrupt, _Terminated):
+            if isinstance(exc, kind):
+                return kind
+        exc = exc.__cause__ or exc.__context__
+    return None
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the command line; return the exit code.
 
@@ -467,6 +480,10 @@ def main(argv: list[str] | None = None) -> int:
         print("sphablate: terminated", file=sys.stderr)
         return EXIT_TERMINATED
     except Exception as exc:
+        signalled = _signal_in_chain(exc)
+        if signalled is not None:  # a signal that landed while numba called back into Python (it wraps it)
+            print(f"sphablate: {'interrupted' if signalled is KeyboardInterrupt else 'terminated'}", file=sys.stderr)
+            return EXIT_INTERRUPTED if signalled is KeyboardInterrupt else EXIT_TERMINATED
         if isinstance(exc, SimulationError):
             print(f"sphablate: simulation failed: {exc}", file=sys.stderr)
             return EXIT_FAILED

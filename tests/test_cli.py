@@ -325,7 +325,8 @@ def test_warnings_are_printed_as_sphablate_lines(scene_file, tmp_path, monkeypat
 
 
 def _run_and_signal(tmp_path, signum, wait_for):
-    """Start a real `sphablate run`, send ``signum`` once ``wait_for(proc)`` holds; (code, files left)."""
+    """Start a real `sphablate run`, send ``signum`` once ``wait_for(proc)`` holds; (code, files left, the rest of its
+    stderr: drained while it exits, so a long message cannot fill the pipe, and shown when a test fails)."""
     import subprocess
     import time
 
@@ -340,8 +341,9 @@ def _run_and_signal(tmp_path, signum, wait_for):
     while not wait_for(proc) and time.monotonic() < deadline:
         time.sleep(0.05)
     proc.send_signal(signum)
-    code = proc.wait(timeout=120)
-    return code, sorted(p.name for p in (tmp_path / "out").glob("*")) if (tmp_path / "out").exists() else []
+    _, err = proc.communicate(timeout=120)
+    left = sorted(p.name for p in (tmp_path / "out").glob("*")) if (tmp_path / "out").exists() else []
+    return proc.returncode, left, err
 
 
 @pytest.mark.slow
@@ -352,8 +354,8 @@ def test_a_signal_during_a_run_leaves_no_file(tmp_path, signum, code):
     def stepping(proc):  # the progress display has started: the solver is running
         line = proc.stderr.readline()
         return "steps" in line
-    got, left = _run_and_signal(tmp_path, getattr(signal, signum), stepping)
-    assert (got, left) == (code, [])
+    got, left, err = _run_and_signal(tmp_path, getattr(signal, signum), stepping)
+    assert (got, left) == (code, []), err[-3000:]
 
 
 @pytest.mark.parametrize("signum", ["SIGINT", "SIGTERM"])
@@ -379,3 +381,20 @@ def test_a_signal_during_the_netcdf_write_is_delivered_after_it_leaving_no_file(
     finally:
         signal.signal(signal.SIGTERM, previous)
     assert written and list(tmp_path.iterdir()) == []  # the write finished, then the file was removed
+
+
+@pytest.mark.parametrize("signal_exception, code", [(KeyboardInterrupt, 130), (cli._Terminated, 143)])
+def test_a_signal_wrapped_by_numba_still_ends_the_run_as_that_signal(scene_file, tmp_path, monkeypatch, capsys,
+                                                                      signal_exception, code):
+    """numba turns an interrupt that lands inside its unpickling callback into a SystemError caused by it (seen in
+    the SIGINT test, about one run in five): that is still an interruption, not a failure with a traceback."""
+    def simulate(scene, progress=None, **options):
+        try:
+            raise signal_exception()
+        except BaseException as cause:
+            raise SystemError("<function _numba_unpickle> returned a result with an exception set") from cause
+
+    monkeypatch.setitem(sys.modules, "sphablate.solver", types.SimpleNamespace(simulate=simulate))
+    out = tmp_path / "o.nc"
+    assert cli.main(["run", scene_file(), "-o", str(out), "--quiet"]) == code
+    assert "Traceback" not in capsys.readouterr().err and not out.exists()
