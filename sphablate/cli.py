@@ -446,8 +446,8 @@ def _print_warning(message, category, filename, lineno, file=None, line=None):
 
 
 def _signal_in_chain(exc: BaseException):
-    """KeyboardInterrupt or _Terminated when one of them caused ``exc`` (numba's runtime turns an interrupt that
-    arrives inside its callbacks into a SystemError whose cause is the interrupt); else None."""
+    """KeyboardInterrupt or _Terminated when ``exc`` is one or one of them caused it (numba's runtime turns an
+    interrupt that arrives inside its callbacks into a SystemError whose cause is the interrupt); else None."""
     seen = set()
     while exc is not None and id(exc) not in seen:
         seen.add(id(exc))
@@ -473,15 +473,10 @@ def main(argv: list[str] | None = None) -> int:
         with warnings.catch_warnings():
             warnings.simplefilter("always", SphablateWarning)
             return args.func(args)
-    except KeyboardInterrupt:
-        print("sphablate: interrupted", file=sys.stderr)
-        return EXIT_INTERRUPTED
-    except _Terminated:
-        print("sphablate: terminated", file=sys.stderr)
-        return EXIT_TERMINATED
-    except Exception as exc:
+    except (KeyboardInterrupt, Exception) as exc:
+        # the signal itself, or one that numba re-raised as another exception caused by it
         signalled = _signal_in_chain(exc)
-        if signalled is not None:  # a signal that landed while numba called back into Python (it wraps it)
+        if signalled is not None:
             print(f"sphablate: {'interrupted' if signalled is KeyboardInterrupt else 'terminated'}", file=sys.stderr)
             return EXIT_INTERRUPTED if signalled is KeyboardInterrupt else EXIT_TERMINATED
         if isinstance(exc, SimulationError):
