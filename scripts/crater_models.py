@@ -72,10 +72,9 @@ def main():
 
 def _auto_choice(scene: Scene) -> str:
     from sphablate.solver.reduction import crater_columns
-    from sphablate.solver.run import scene_material
 
     resolved = scene.resolved()[0]
-    return crater_columns(resolved, scene_material(resolved))[1]
+    return crater_columns(resolved)[1]
 
 
 if __name__ == "__main__":

@@ -21,7 +21,8 @@ from typing import TextIO
 import yaml
 
 from sphablate.errors import ResourceError, SimulationError, SphablateWarning
-from sphablate.scene import Scene, SceneError, load_yaml
+from sphablate.scene import Scene
+from sphablate.schema import InputError, load_yaml
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_TERMINATED = 0, 1, 2, 130, 143
 _show_python_warning = warnings.showwarning
@@ -29,10 +30,6 @@ _show_python_warning = warnings.showwarning
 _SET_HELP = ("override one scene key (repeatable); the value is read as YAML, e.g. "
              "--set laser.fluence_J_cm2=12.9 --set physics.evaporation=false "
              "--set domain.size_um=[10.4]")
-
-
-class InputError(Exception):
-    """Bad command-line input that is not a scene problem (reported with exit code 2)."""
 
 
 # --------------------------------------------------------------------------
@@ -127,6 +124,13 @@ class Progress:
 
 
 def _cmd_scene(args: argparse.Namespace) -> int:
+    if args.json_schema:
+        import json
+
+        from sphablate.scene import scene_json_schema
+
+        print(json.dumps(scene_json_schema(), indent=2))
+        return EXIT_OK
     scene = _load_scene(None if args.defaults else args.check, args.set)
     sys.stdout.write(scene.to_yaml())
     return EXIT_OK
@@ -230,18 +234,10 @@ def _cmd_predict(args: argparse.Namespace) -> int:
 # --------------------------------------------------------------------------
 
 
-def _dataset_error(exc) -> InputError:
-    """A DatasetError as an InputError (exit code 2), one problem per line."""
-    return InputError("\n".join(exc.errors))
-
-
 def _cmd_data_check(args: argparse.Namespace) -> int:
     from sphablate import datasets
 
-    try:
-        summaries = datasets.check_all(args.data_dir)
-    except datasets.DatasetError as exc:
-        raise _dataset_error(exc) from None
+    summaries = datasets.check_all(args.data_dir)
     for line in datasets.summary_lines(summaries):
         print(line)
     print(f"{len(summaries)} dataset(s) OK in {args.data_dir}")
@@ -252,16 +248,13 @@ def _cmd_data_import_wpd(args: argparse.Namespace) -> int:
     from sphablate import datasets
 
     card_path = Path(args.data_dir) / f"{args.dataset}.yaml"
-    try:
-        if not card_path.is_file():
-            known = ", ".join(p.stem for p in datasets.card_paths(args.data_dir)) or "none"
-            raise datasets.DatasetError(f"--dataset {args.dataset}: no card {card_path} (cards: {known})")
-        card = datasets.load_card(card_path)
-        frame = datasets.import_wpd(args.export, card, fluence_unit=args.fluence_unit,
-                                    depth_unit=args.depth_unit, note=args.note, replace=args.replace,
-                                    fluence_tolerance=args.fluence_tolerance, write=not args.dry_run)
-    except datasets.DatasetError as exc:
-        raise _dataset_error(exc) from None
+    if not card_path.is_file():
+        known = ", ".join(p.stem for p in datasets.card_paths(args.data_dir)) or "none"
+        raise datasets.DatasetError(f"--dataset {args.dataset}: no card {card_path} (cards: {known})")
+    card = datasets.load_card(card_path)
+    frame = datasets.import_wpd(args.export, card, fluence_unit=args.fluence_unit,
+                                depth_unit=args.depth_unit, note=args.note, replace=args.replace,
+                                fluence_tolerance=args.fluence_tolerance, write=not args.dry_run)
     print(frame.to_string(index=False))
     if args.dry_run:
         print(f"{len(frame)} point(s) checked; nothing written (--dry-run)")
@@ -352,12 +345,15 @@ def build_parser() -> argparse.ArgumentParser:
                "  sphablate scene --defaults > scene.yaml\n"
                "  sphablate scene --check scene.yaml\n"
                "  sphablate scene --check scene.yaml --set domain.dimension=1 "
-               "--set domain.size_um=[10.4]",
+               "--set domain.size_um=[10.4]\n"
+               "  sphablate scene --json-schema > scene.schema.json   # for editors and validators",
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     which = scene.add_mutually_exclusive_group(required=True)
     which.add_argument("--defaults", action="store_true", help="print the default scene")
     which.add_argument("--check", metavar="FILE", help="validate FILE and print the resolved scene")
+    which.add_argument("--json-schema", action="store_true",
+                       help="print the scene's JSON Schema (draft 2020-12: every key, its type, default and doc)")
     scene.add_argument("--set", action="append", default=[], type=_assignment,
                        metavar="KEY=VALUE", help=_SET_HELP)
     scene.set_defaults(func=_cmd_scene)
@@ -416,11 +412,9 @@ def _add_scene_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _input_errors() -> tuple[type[BaseException], ...]:
-    """Exception types reported as bad input (exit code 2)."""
-    from sphablate.materials import MaterialError
-
-    return (SceneError, MaterialError, InputError, ResourceError, FileNotFoundError, IsADirectoryError,
-            NotADirectoryError, PermissionError)
+    """Exception types reported as bad input (exit code 2): every InputError (scene, dataset, material, study,
+    command line), a run too large for the machine, a path that cannot be used."""
+    return (InputError, ResourceError, FileNotFoundError, IsADirectoryError, NotADirectoryError, PermissionError)
 
 
 def _describe(exc: BaseException) -> str:

@@ -56,6 +56,7 @@ if TYPE_CHECKING:  # pandas loads on first use: the command line starts without 
     import pandas as pd
 
 from .io import write_text_atomic
+from .schema import InputError
 
 __all__ = [
     "DEFAULT_DIR", "FORMAT", "POINTS_COLUMNS", "POINTS_STATUSES", "Card", "DatasetError",
@@ -121,12 +122,8 @@ _OPTIONAL = {
 BEAM_KEYS = ("spatial_profile", "spot_radius_um", "fluence_convention", "pulses", "repetition_rate_kHz")
 
 
-class DatasetError(ValueError):
+class DatasetError(InputError):
     """A malformed card, points file or digitiser export; ``errors`` lists every problem."""
-
-    def __init__(self, errors: list[str] | str):
-        self.errors = [errors] if isinstance(errors, str) else list(errors)
-        super().__init__("\n".join(self.errors))
 
 
 @dataclass(frozen=True)

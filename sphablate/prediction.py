@@ -84,27 +84,24 @@ def column_depth_um(scene) -> float:
     :data:`~sphablate.solver.reduction.DEPTH_REACH` diffusion lengths, the kernel reach at 0.2 um and the
     sink, rounded up to a multiple of 0.4 um (so every spacing of :data:`SPACINGS_UM` divides it)."""
     from sphablate.solver import reduction
-    from sphablate.solver.run import scene_material, solid_reflectivity
 
-    material = scene_material(scene)
-    recession = reduction.max_recession(scene, material, solid_reflectivity(scene, material)) * 1e6
-    reach = math.sqrt(reduction.max_diffusivity(material) * scene.end_time_s) * 1e6
-    probes = max(scene.get("output.probe_depths_um"), default=0.0)
+    recession = reduction.max_recession(scene) * 1e6
+    reach = math.sqrt(reduction.max_diffusivity(scene.material()) * scene.end_time_s) * 1e6
+    probes = max(scene.output.probe_depths_um, default=0.0)
     need = max(recession + reduction.DEPTH_REACH * reach, probes + 0.2) + math.ceil(
-        2 * scene.get("domain.smoothing_length_ratio")) * 0.2 + SINK_UM
+        2 * scene.domain.smoothing_length_ratio) * 0.2 + SINK_UM
     return math.ceil(need / SINK_UM - 1e-9) * SINK_UM
 
 
 def _geometry(scene) -> tuple[str, str]:
     """(geometry, reason) of a scene's prediction: ``column`` or ``3d_crater``."""
     from sphablate.solver import reduction
-    from sphablate.solver.run import scene_material
 
-    profile = scene.get("laser.spatial_profile")
+    profile = scene.laser.spatial_profile
     if profile == "flat":
         return "column", ("geometry: a 1D column, the centre of a flat spot wider than any lateral heat flow "
                           "(no cold side wall reaches it)")
-    holds, why = reduction.crater_columns(scene.resolved()[0], scene_material(scene))
+    holds, why = reduction.crater_columns(scene.resolved()[0])
     if holds:
         return "column", f"geometry: the crater's axis column at the peak fluence F0 ({why})"
     return "3d_crater", f"geometry: the 3D crater of the scene's box ({why})"
@@ -115,7 +112,7 @@ def prediction_scene(scene, spacing_um: float, depth_um: float | None = None, ge
     ``depth_um`` (default :func:`column_depth_um`) with 0.4 um sinks, or for ``3d_crater`` the scene's box at the
     spacing (its sinks at their thickness)."""
     if geometry == "3d_crater":
-        sink = scene.get("domain.boundary_layers") * scene.resolved()[0].get("domain.spacing_um")
+        sink = scene.domain.boundary_layers * scene.domain.spacing_um
         return scene.with_updates({"domain.dimension": 3, "domain.spacing_um": spacing_um,
                                    "domain.boundary_layers": max(1, round(sink / spacing_um)),
                                    "numerics.crater_model": "3d"})
@@ -166,9 +163,9 @@ def predict(scene, progress=None, spacings_um=SPACINGS_UM, log=None):
     geometry, why = _geometry(scene)
     reasons = [why]
     say(why)
-    tolerance = scene.get("numerics.depth_tolerance")
+    tolerance = scene.numerics.depth_tolerance
     depth = column_depth_um(prediction_scene(scene, spacings_um[0])) if geometry == "column" else \
-        scene.get("domain.size_um")[-1]
+        scene.domain.size_um[-1]
     if geometry == "column":
         reasons.append(f"column depth: {depth:g} um (recession bound plus six diffusion lengths, then a "
                        f"{SINK_UM:g} um sink at 300 K)")

@@ -3,7 +3,6 @@
 import numpy as np
 import pytest
 
-from sphablate import materials
 from sphablate.errors import SphablateWarning
 from sphablate.scene import Scene
 from sphablate.solver import Run, simulate
@@ -19,8 +18,7 @@ def _scene(wavelength, pulse, fluence, **domain):
 
 
 def _plan(scene):
-    run_material = materials.load(scene.get("material"))
-    return plan(scene, run_material, float(run_material.solid_reflectivity(scene.get("laser.wavelength_nm") * 1e-9)))
+    return plan(scene)
 
 
 @pytest.mark.parametrize("wavelength,pulse,fluence", [(515, 2.0, 6.0), (532, 2.0, 8.0)])
@@ -92,8 +90,7 @@ def test_auto_dimension_uses_the_near_critical_diffusivity_where_the_surface_rea
     """The paper's box: the metal's diffusion length reaches its sides at 10 and 35 ns, not at 0.5 ns; above 0.8 Tc the
     near-critical layer's does at every pulse duration."""
     scene = _scene(1064, pulse, 17.4, dimension="auto", **PAPER_BOX)
-    material = materials.load(scene.get("material"))
-    assert auto_dimension(scene, material, peak)[0] == dimension
+    assert auto_dimension(scene, peak)[0] == dimension
 
 
 def test_reduce_false_reproduces_the_box_as_given():

@@ -316,3 +316,92 @@ def test_auto_spacing_is_recorded_by_the_run():
 def test_a_key_set_but_ignored_is_noted(updates, note):
     assert any(w.startswith(note) for w in Scene.from_dict(updates).scope_warnings())
     assert not any("ignored" in w for w in Scene.defaults().scope_warnings())
+
+
+# --- typed views -------------------------------------------------------------------------
+
+
+def test_views_read_every_key_of_their_section(defaults):
+    for section in ("laser", "physics", "numerics", "output"):
+        for key, value in defaults.data[section].items():
+            got = getattr(getattr(defaults, section), key)
+            assert (list(got) if isinstance(got, tuple) else got) == value, f"{section}.{key}"
+
+
+def test_domain_view_is_resolved_never_auto():
+    scene = Scene.from_dict({"domain": {"spacing_um": "auto"}})
+    resolved = scene.resolved()[0]
+    assert scene.get("domain.spacing_um") == "auto"  # as given
+    assert scene.domain.spacing_um == resolved.get("domain.spacing_um") != "auto"
+    assert scene.domain.boundary_layers == resolved.get("domain.boundary_layers")
+    assert scene.spacing_m == pytest.approx(scene.domain.spacing_um * 1e-6)
+
+
+def test_views_refuse_unknown_names_and_assignment(defaults):
+    with pytest.raises(AttributeError, match="did you mean laser.fluence_J_cm2"):
+        defaults.laser.fluense_J_cm2
+    with pytest.raises(AttributeError, match="with_updates"):
+        defaults.laser.fluence_J_cm2 = 1.0
+    assert defaults.domain.size_um == (4.8, 4.8, 10.4)  # lists come as tuples: a view cannot be changed
+
+
+def test_solid_reflectivity_is_the_given_value_else_the_materials(defaults):
+    material = defaults.material()
+    assert defaults.solid_reflectivity() == pytest.approx(float(material.solid_reflectivity(515e-9)))
+    assert defaults.with_updates({"laser.solid_reflectivity": 0.8}).solid_reflectivity() == 0.8
+
+
+def test_material_carries_overrides_and_physics_switches(defaults):
+    scene = defaults.with_updates({"material_parameters": {"critical_temperature_K": 7500},
+                                   "physics.dielectric_transition": False})
+    material = scene.material()
+    assert material.critical_temperature == 7500
+    assert not material.params.dielectric_switch
+    assert scene.material() is material  # loaded once per scene
+
+
+def test_no_package_module_indexes_scene_data():
+    """Values are read through the views; ``scene.data`` is for writing a scene out."""
+    import re
+    from pathlib import Path
+
+    import sphablate
+
+    root = Path(sphablate.__file__).parent
+    pattern = re.compile(r"\bscene\.data\[")
+    offenders = [str(p.relative_to(root)) for p in root.rglob("*.py") if pattern.search(p.read_text())]
+    assert offenders == []
+
+
+# --- JSON Schema -------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def validator():
+    jsonschema = pytest.importorskip("jsonschema")
+    from sphablate.scene import scene_json_schema
+
+    schema = scene_json_schema()
+    jsonschema.Draft202012Validator.check_schema(schema)
+    return jsonschema.Draft202012Validator(schema)
+
+
+def test_json_schema_accepts_the_defaults_and_the_regression_scenes(validator, defaults):
+    from pathlib import Path
+
+    assert list(validator.iter_errors(defaults.data)) == []
+    scenes = load_yaml((Path(__file__).parent / "regression" / "scenes.yaml").read_text())
+    for name, entry in scenes.items():
+        scene = Scene.from_dict(entry)
+        assert list(validator.iter_errors(scene.data)) == [], name
+
+
+@pytest.mark.parametrize("updates", [
+    {"laser": {"fluence_J_cm2": -1.0}}, {"laser": {"pulses": 1.5}}, {"laser": {"spatial_profile": "round"}},
+    {"physics": {"evaporation": 1}}, {"domain": {"spacing_um": "fine"}}, {"laser": {"fluense_J_cm2": 1.0}},
+    {"material": " "}, {"output": {"probe_depths_um": [-0.1]}}, {"numerics": {"max_mass_loss_fraction": 1.5}},
+])
+def test_json_schema_refuses_what_the_scene_refuses(validator, updates):
+    with pytest.raises(SceneError):
+        Scene.from_dict(updates)
+    assert list(validator.iter_errors(updates)) != []

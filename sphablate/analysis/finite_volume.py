@@ -269,12 +269,9 @@ def _march(h, widths, p, rho0, t_end, fluence, duration, pulses, period, wavelen
 
 def _inputs(scene):
     """(the scene with its spacing resolved, material, wavelength [m], solid reflectivity, column depth [m])."""
-    from sphablate.solver.run import scene_material, solid_reflectivity
-
     scene = scene.resolved()[0]
-    material = scene_material(scene)
-    depth = (scene.get("domain.size_um")[-1] - scene.get("domain.boundary_layers") * scene.get("domain.spacing_um"))
-    return scene, material, scene.get("laser.wavelength_nm") * 1e-9, solid_reflectivity(scene, material), depth * 1e-6
+    depth = (scene.domain.size_um[-1] - scene.domain.boundary_layers * scene.domain.spacing_um)
+    return scene, scene.material(), scene.laser.wavelength_nm * 1e-9, scene.solid_reflectivity(), depth * 1e-6
 
 
 def solve_ablation(scene, cell_m: float = 1e-9, uniform_m: float | None = None, deposition: str = "surface",
@@ -319,11 +316,10 @@ def solve_ablation(scene, cell_m: float = 1e-9, uniform_m: float | None = None, 
     if deposition not in ("surface", "beer_lambert"):
         raise ValueError(f"deposition = {deposition!r}: 'surface' or 'beer_lambert'")
     scene, material, wavelength, solid_R, depth = _inputs(scene)
-    d = scene.data
-    las, phy = d["laser"], d["physics"]
+    las, phy = scene.laser, scene.physics
     if widths is None:
         if uniform_m is None:
-            uniform_m = reduction.max_recession(scene, material, solid_R) + 1e-6
+            uniform_m = reduction.max_recession(scene) + 1e-6
         widths = ablation_grid(depth, cell_m, uniform_m)
     widths = np.array(widths, dtype=float)
     rho0 = float(material.density(300.0))
@@ -332,11 +328,11 @@ def solve_ablation(scene, cell_m: float = 1e-9, uniform_m: float | None = None, 
     table = np.full((samples, 3), np.nan)
     audit = np.zeros(len(AUDIT))
     state = np.zeros(5)
-    _march(h, widths, material.params, rho0, end, scene.peak_fluence_J_m2, las["pulse_duration_ns"] * 1e-9,
-           las["pulses"], scene.pulse_period_s if las["pulses"] > 1 else 1.0, wavelength, solid_R,
-           phy["fresnel_reflectivity"], scene.double_reflection_fraction, phy["heat_loss"],
-           deposition == "beer_lambert", phy["density_in_conduction"] == "lattice",
-           removal and phy["evaporation"], removal and phy["phase_explosion"],
+    _march(h, widths, material.params, rho0, end, scene.peak_fluence_J_m2, las.pulse_duration_ns * 1e-9,
+           las.pulses, scene.pulse_period_s if las.pulses > 1 else 1.0, wavelength, solid_R,
+           phy.fresnel_reflectivity, scene.double_reflection_fraction, phy.heat_loss,
+           deposition == "beer_lambert", phy.density_in_conduction == "lattice",
+           removal and phy.evaporation, removal and phy.phase_explosion,
            dt_max_s if dt_max_s is not None else end / 4000, max_temperature_change_K, cell_m,
            end / (samples - 1), table, audit, state)
     first = int(state[0])

@@ -9,11 +9,12 @@ material and then lists only what it changes.
 """
 
 from ..physics.models import ABOVE_ONSET_MODELS
+from ..schema import InputError
 
 FORMAT = "sphablate-material/1"
 
 
-class MaterialError(ValueError):
+class MaterialError(InputError):
     """A material name, file or parameter that cannot be used; the message names the field."""
 
 

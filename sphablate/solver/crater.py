@@ -31,11 +31,11 @@ COLUMN_SPAN = 1.5
 
 def column_radii(scene):
     """Radii [m] of the independent columns of a round spot."""
-    laser = scene.data["laser"]
-    radius = laser["spot_radius_um"] * 1e-6
-    if laser["spatial_profile"] == "top_hat":
+    laser = scene.laser
+    radius = laser.spot_radius_um * 1e-6
+    if laser.spatial_profile == "top_hat":
         return np.array([0.0, radius, radius * (1.0 + 1e-9)])
-    return np.linspace(0.0, COLUMN_SPAN * radius, scene.get("numerics.crater_columns"))
+    return np.linspace(0.0, COLUMN_SPAN * radius, scene.numerics.crater_columns)
 
 
 def column_scene(scene, fluence_J_m2):
@@ -43,7 +43,7 @@ def column_scene(scene, fluence_J_m2):
     return scene.with_updates({
         "laser": {"spatial_profile": "flat", "spot_radius_um": None, "pulse_energy_uJ": None,
                   "fluence_convention": "peak", "fluence_J_cm2": fluence_J_m2 * 1e-4},
-        "domain": {"dimension": 1, "size_um": [scene.get("domain.size_um")[-1]]},
+        "domain": {"dimension": 1, "size_um": [scene.domain.size_um[-1]]},
     })
 
 
@@ -51,10 +51,10 @@ def simulate_columns(scene, reason, progress=None, check_memory=True):
     """The crater of ``scene`` as independent 1D columns: the axis column's Dataset with the crater variables."""
     from .run import simulate
 
-    laser = scene.data["laser"]
-    radius = laser["spot_radius_um"] * 1e-6
+    laser = scene.laser
+    radius = laser.spot_radius_um * 1e-6
     r = column_radii(scene)
-    local = scene.peak_fluence_J_m2 * relative_fluence(r, laser["spatial_profile"], radius)
+    local = scene.peak_fluence_J_m2 * relative_fluence(r, laser.spatial_profile, radius)
     runs = {}
     for k, fluence in enumerate(local):
         if fluence in runs:  # a top_hat's columns inside the rim are one run
@@ -103,7 +103,7 @@ def _ring_weights(r):
 
 def crater_variables(scene, radius, local_fluence, profile, volume):
     """The crater's Dataset variables from its depth profile [m] on ``radius`` [m]."""
-    threshold = scene.get("output.crater_depth_threshold_um") * 1e-6
+    threshold = scene.output.crater_depth_threshold_um * 1e-6
     return {
         "radius": _var(("radius",), radius, "m", "distance from the beam axis"),
         "local_fluence": _var(("radius",), local_fluence * 1e-4, "J/cm2", "incident fluence at the radius"),
@@ -166,8 +166,8 @@ def box_crater_variables(run):
     np.maximum.at(peak, ring, run.columns.peak)  # columns.number is the irradiated columns, in order
     profile = {"depth": ring_mean(total), "pe": ring_mean(pe), "evaporation": ring_mean(evap), "peak": peak[used]}
     radius = ring_mean(run.column_radius)
-    laser = run.scene.data["laser"]
-    local = run.cfg.fluence * relative_fluence(radius, laser["spatial_profile"], laser["spot_radius_um"] * 1e-6)
+    laser = run.scene.laser
+    local = run.cfg.fluence * relative_fluence(radius, laser.spatial_profile, laser.spot_radius_um * 1e-6)
     area = lat.column_area
     variables = crater_variables(run.scene, radius, local, profile, volume=float(np.sum(total * mult) * area))
     incident = float(np.sum(run.cfg.fluence * run.columns.beam * mult) * area)
@@ -179,12 +179,12 @@ def in_box_note(scene):
     """A warning text when more than 1 % of a round spot's energy falls outside the 3D box, else ''."""
     from ..physics.beam import fraction_inside_square
 
-    laser, domain = scene.data["laser"], scene.data["domain"]
-    layers, dx = domain["boundary_layers"], domain["spacing_um"]
-    half = [(side / 2 - layers * dx) * 1e-6 for side in domain["size_um"][:2]]
-    inside = fraction_inside_square(laser["spatial_profile"], laser["spot_radius_um"] * 1e-6, *half)
+    laser, domain = scene.laser, scene.domain
+    layers, dx = domain.boundary_layers, domain.spacing_um
+    half = [(side / 2 - layers * dx) * 1e-6 for side in domain.size_um[:2]]
+    inside = fraction_inside_square(laser.spatial_profile, laser.spot_radius_um * 1e-6, *half)
     if inside >= 0.99:
         return ""
-    return (f"{(1 - inside) * 100:.1f} % of the {laser['spatial_profile']} spot's energy falls on the box's cold "
+    return (f"{(1 - inside) * 100:.1f} % of the {laser.spatial_profile} spot's energy falls on the box's cold "
             "walls or outside it: make domain.size_um wider (about 4 spot radii)")
 

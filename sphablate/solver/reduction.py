@@ -56,21 +56,21 @@ def max_diffusivity(material):
     return float(np.max(plain.conductivity(T) / (plain.density(T) * plain.effective_heat_capacity(T))))
 
 
-def max_recession(scene, material, solid_reflectivity):
+def max_recession(scene):
     """Upper bound [m] of the surface recession: all absorbed energy (peak fluence, every pulse, the lowest
     reflectivity of the surface, roughness included) spent removing material."""
-    d = scene.data
-    wavelength = d["laser"]["wavelength_nm"] * 1e-9
+    material, solid_reflectivity = scene.material(), scene.solid_reflectivity()
+    wavelength = scene.laser.wavelength_nm * 1e-9
     T = np.linspace(300.0, material.critical_temperature, 2000)
-    fresnel = d["physics"]["fresnel_reflectivity"]
+    fresnel = scene.physics.fresnel_reflectivity
     # the roughness's effective R is increasing in R: the lowest R gives the lowest effective R
     R_min = rough_reflectivity(lowest_reflectivity(T, wavelength, solid_reflectivity, fresnel, material.params),
                                scene.double_reflection_fraction)
-    absorbed = (1.0 - R_min) * scene.peak_fluence_J_m2 * d["laser"]["pulses"]
+    absorbed = (1.0 - R_min) * scene.peak_fluence_J_m2 * scene.laser.pulses
     costs = []
-    if d["physics"]["phase_explosion"]:
+    if scene.physics.phase_explosion:
         costs.append(float(material.enthalpy(material.phase_explosion_temperature)))
-    if d["physics"]["evaporation"]:
+    if scene.physics.evaporation:
         costs.append(float(material.enthalpy(material.melting_point)) + material.latent_heat_vaporisation)
     if not costs:
         return 0.0
@@ -94,12 +94,12 @@ def near_critical_diffusivity(material, lattice_density=False):
 
 def axis_to_sides_um(scene):
     """Distance [um] from the beam axis to the cold side layers of a 3D box."""
-    dom = scene.data["domain"]
-    dx = dom["spacing_um"]
-    return (round(dom["size_um"][0] / dx) - 2 * dom["boundary_layers"]) / 2 * dx
+    dom = scene.domain
+    dx = dom.spacing_um
+    return (round(dom.size_um[0] / dx) - 2 * dom.boundary_layers) / 2 * dx
 
 
-def auto_dimension(scene, material, peak_surface_temperature):
+def auto_dimension(scene, peak_surface_temperature):
     """(dimension, reason) of a flat-beam ``dimension: auto`` box: 1 when its cold sides cannot reach the axis,
     else 3.
 
@@ -109,7 +109,8 @@ def auto_dimension(scene, material, peak_surface_temperature):
     (:func:`near_critical_diffusivity`): above 0.8 T_c that layer conducts with k = 2000 W/(m K), ten to a
     hundred times the metal, and carries the absorbed energy sideways.
     """
-    lattice = scene.get("physics.density_in_conduction") == "lattice"
+    lattice = scene.physics.density_in_conduction == "lattice"
+    material = scene.material()
     a, what = max_diffusivity(material), "the metal's"
     if peak_surface_temperature >= material.dielectric_onset_temperature:
         a_nc = near_critical_diffusivity(material, lattice)
@@ -124,30 +125,29 @@ def auto_dimension(scene, material, peak_surface_temperature):
     return 3, f"3D kept: {lengths} >= {to_sides:.2f} um from the axis to the cold sides"
 
 
-def plan(scene, material, solid_reflectivity, auto=None):
+def plan(scene, auto=None):
     """The reduction of a scene (with ``numerics.reduce: false``: the box as given, 3D for auto).
 
     ``auto`` is the (dimension, reason) that ``dimension: auto`` stands for (:func:`auto_dimension`; default 3D,
     and always 3D for a round spot, which varies across the box)."""
-    d = scene.data
-    dom = d["domain"]
-    size = list(dom["size_um"])
-    dimension = 3 if dom["dimension"] == "auto" else dom["dimension"]
-    if not d["numerics"]["reduce"]:
+    dom = scene.domain
+    size = list(dom.size_um)
+    dimension = 3 if dom.dimension == "auto" else dom.dimension
+    if not scene.numerics.reduce:
         return Reduction(dimension, tuple(size), (False, False), ("no reduction (numerics.reduce: false)",))
-    dx, layers = dom["spacing_um"], dom["boundary_layers"]
+    dx, layers = dom.spacing_um, dom.boundary_layers
     reasons = []
-    L = math.sqrt(max_diffusivity(material) * scene.end_time_s) * 1e6  # um
-    if dom["dimension"] == "auto" and d["laser"]["spatial_profile"] != "flat":
-        reasons.append(f"3D kept: a {d['laser']['spatial_profile']} spot varies across the box")
-    elif dom["dimension"] == "auto":
+    L = math.sqrt(max_diffusivity(scene.material()) * scene.end_time_s) * 1e6  # um
+    if dom.dimension == "auto" and scene.laser.spatial_profile != "flat":
+        reasons.append(f"3D kept: a {scene.laser.spatial_profile} spot varies across the box")
+    elif dom.dimension == "auto":
         dimension, reason = auto or (3, "3D kept (dimension auto)")
         reasons.append(reason)
         if dimension == 1:
             size = [size[-1]]
-    recession = max_recession(scene, material, solid_reflectivity) * 1e6
-    probe = max(d["output"]["probe_depths_um"], default=0.0)
-    reach_layers = math.ceil(2.0 * dom["smoothing_length_ratio"])
+    recession = max_recession(scene) * 1e6
+    probe = max(scene.output.probe_depths_um, default=0.0)
+    reach_layers = math.ceil(2.0 * dom.smoothing_length_ratio)
     keep = max(recession + DEPTH_REACH * L, probe + dx)
     layers_kept = math.ceil(keep / dx - 1e-9) + reach_layers + layers
     if layers_kept < round(size[-1] / dx):
@@ -160,7 +160,7 @@ def plan(scene, material, solid_reflectivity, auto=None):
     mirror = (dimension >= 2, dimension == 3)
     if any(mirror):
         reasons.append({2: "half box, mirror plane x = 0", 3: "quarter box, mirror planes x = 0 and y = 0"}[dimension]
-                       + f" ({d['laser']['spatial_profile']} beam on a centred box: exact)")
+                       + f" ({scene.laser.spatial_profile} beam on a centred box: exact)")
     return Reduction(dimension, tuple(size), mirror, tuple(reasons))
 
 
@@ -169,7 +169,7 @@ def plan(scene, material, solid_reflectivity, auto=None):
 CRATER_COLUMN_RATIO = 0.25
 
 
-def crater_columns(scene, material):
+def crater_columns(scene):
     """(True, reason) when a gaussian or top_hat crater may be simulated as independent 1D columns, else
     (False, reason).
 
@@ -179,11 +179,11 @@ def crater_columns(scene, material):
     radius R for a top_hat (the ring within L of the rim is the part in error). Columns when
     L <= CRATER_COLUMN_RATIO l_F.
     """
-    laser = scene.data["laser"]
-    radius = laser["spot_radius_um"]
-    L = math.sqrt(max_diffusivity(material) * scene.end_time_s) * 1e6
-    length = radius / 4 if laser["spatial_profile"] == "gaussian" else radius
-    what = "w / 4 (the gaussian's flank)" if laser["spatial_profile"] == "gaussian" else "the top_hat radius"
+    laser = scene.laser
+    radius = laser.spot_radius_um
+    L = math.sqrt(max_diffusivity(scene.material()) * scene.end_time_s) * 1e6
+    length = radius / 4 if laser.spatial_profile == "gaussian" else radius
+    what = "w / 4 (the gaussian's flank)" if laser.spatial_profile == "gaussian" else "the top_hat radius"
     ok = L <= CRATER_COLUMN_RATIO * length
     verdict = "independent 1D columns" if ok else "3D kept"
     return ok, (f"crater: {verdict}: the diffusion length {L:.2f} um is {L / length:.2f} x {what} = {length:.2f} "

@@ -10,7 +10,7 @@ from pathlib import Path
 import numba
 import numpy as np
 
-from .. import __version__, materials
+from .. import __version__
 from ..errors import SimulationError, SphablateWarning
 from ..physics import beam, plume
 from ..physics.laser import train_intensity
@@ -36,22 +36,6 @@ def _git_commit():
         return "unknown"
 
 
-def scene_material(scene):
-    """The scene's material with its parameter overrides and the physics options that change its properties."""
-    d = scene.data
-    return materials.load(d["material"], d.get("material_parameters") or {}).with_options(
-        dielectric_transition=d["physics"]["dielectric_transition"],
-        constant_properties=not d["physics"]["temperature_dependent_properties"],
-    )
-
-
-def solid_reflectivity(scene, material):
-    """The solid reflectivity [1] of a scene: ``laser.solid_reflectivity``, or where that is null the material's
-    value at the scene's wavelength."""
-    given = scene.get("laser.solid_reflectivity")
-    return float(material.solid_reflectivity(scene.get("laser.wavelength_nm") * 1e-9) if given is None else given)
-
-
 class Run:
     """The mutable state of one simulation of a :class:`sphablate.scene.Scene`.
 
@@ -66,51 +50,50 @@ class Run:
         self.requested_scene = scene
         scene, self.spacing_choice = scene.resolved()
         self.scene = scene
-        d = scene.data
-        dom, las, phy, num = d["domain"], d["laser"], d["physics"], d["numerics"]
-        self.material = scene_material(scene)
+        dom, las, phy, num = scene.domain, scene.laser, scene.physics, scene.numerics
+        self.material = scene.material()
         mat = self.material
-        self.wavelength = las["wavelength_nm"] * 1e-9
-        self.solid_reflectivity = solid_reflectivity(scene, mat)
-        self.reduction = reduction.plan(scene, mat, self.solid_reflectivity, auto)
+        self.wavelength = las.wavelength_nm * 1e-9
+        self.solid_reflectivity = scene.solid_reflectivity()
+        self.reduction = reduction.plan(scene, auto)
         # [m^2/kg] absorption per mass of the ejected droplets, liquid at the phase-explosion temperature
         # (with plume shielding; 0 without)
         droplet_absorption = 0.0
-        if phy["plume_shielding"]:
+        if phy.plume_shielding:
             T_pe = mat.phase_explosion_temperature
             n_R, n_I = mat.refractive_index(T_pe, self.wavelength)
             droplet_absorption = plume.droplet_mass_absorption(complex(n_R, n_I), float(mat.density(T_pe)),
                                                                self.wavelength)
         red = self.reduction
-        counts = [round(side / dom["spacing_um"]) for side in red.size_um]
+        counts = [round(side / dom.spacing_um) for side in red.size_um]
         full_shape = tuple(counts) if red.dimension == 3 else (counts[0] if red.dimension == 2 else 1, 1, counts[-1])
-        self.lattice = Lattice(full_shape, scene.spacing_m, red.dimension, dom["boundary_layers"],
-                               dom["smoothing_length_ratio"], red.mirror)
+        self.lattice = Lattice(full_shape, scene.spacing_m, red.dimension, dom.boundary_layers,
+                               dom.smoothing_length_ratio, red.mirror)
         lat = self.lattice
         if check_memory:
-            resources.check_memory(lat.n_particles, lat.padded_layout[4], len(scene.get("output.snapshot_times_ns")))
+            resources.check_memory(lat.n_particles, lat.padded_layout[4], len(scene.output.snapshot_times_ns))
         self.sweep = sweep.plan(lat)
         rho0 = float(mat.density(300.0))
         nx, ny, nz = lat.shape
         self.cfg = StepConfig(
             nx=nx, ny=ny, nz=nz, dimension=lat.dimension, boundary_layers=lat.boundary_layers,
             wavelength=self.wavelength, solid_reflectivity=self.solid_reflectivity,
-            fluence=scene.peak_fluence_J_m2, duration=las["pulse_duration_ns"] * 1e-9,
-            fresnel=phy["fresnel_reflectivity"], evaporation=phy["evaporation"],
-            phase_explosion=phy["phase_explosion"], heat_loss=phy["heat_loss"],
-            lattice_density=phy["density_in_conduction"] == "lattice",
-            voxel=num["surface_detection"] == "voxel",
-            max_dt=num["max_time_step_s"], max_dT=num["max_temperature_change_K"],
-            max_mass_fraction=num["max_mass_loss_fraction"], rho0=rho0, m0=rho0 * lat.spacing**3,
+            fluence=scene.peak_fluence_J_m2, duration=las.pulse_duration_ns * 1e-9,
+            fresnel=phy.fresnel_reflectivity, evaporation=phy.evaporation,
+            phase_explosion=phy.phase_explosion, heat_loss=phy.heat_loss,
+            lattice_density=phy.density_in_conduction == "lattice",
+            voxel=num.surface_detection == "voxel",
+            max_dt=num.max_time_step_s, max_dT=num.max_temperature_change_K,
+            max_mass_fraction=num.max_mass_loss_fraction, rho0=rho0, m0=rho0 * lat.spacing**3,
             measure=lat.particle_measure, area=lat.column_area, divergence_threshold=0.8 * lat.dimension,
-            interval_pairs=phy["dielectric_transition"] and phy["dielectric_transition_pairs"] == "interval",
-            beer_lambert=num["laser_absorption"] == "beer_lambert", mirror_surface=num["free_surface"] == "mirror",
-            spacing=lat.spacing, extrapolated_surface=num["surface_temperature"] == "extrapolated",
-            pulses=las["pulses"], period=scene.pulse_period_s,
-            max_dt_dark=num["max_time_step_between_pulses_s"] or num["max_time_step_s"],
-            plume_shielding=phy["plume_shielding"], droplet_absorption=droplet_absorption,
+            interval_pairs=phy.dielectric_transition and phy.dielectric_transition_pairs == "interval",
+            beer_lambert=num.laser_absorption == "beer_lambert", mirror_surface=num.free_surface == "mirror",
+            spacing=lat.spacing, extrapolated_surface=num.surface_temperature == "extrapolated",
+            pulses=las.pulses, period=scene.pulse_period_s,
+            max_dt_dark=num.max_time_step_between_pulses_s or num.max_time_step_s,
+            plume_shielding=phy.plume_shielding, droplet_absorption=droplet_absorption,
             double_reflection_fraction=scene.double_reflection_fraction,
-            held_front=num["phase_explosion_front"] == "held",
+            held_front=num.phase_explosion_front == "held",
             serial=True,
         )
         # with a d-dimensional measure the particle mass is per unit of the missing lateral extent
@@ -123,9 +106,9 @@ class Run:
         # Beer-Lambert shares the energy down the column until the light left is < 1e-12 (BEER_LAMBERT_SHARES at most)
         shares = min(nz, BEER_LAMBERT_SHARES) if self.cfg.beer_lambert else 3
         self.column_radius = np.hypot(*lat.positions[lat.irradiated_columns * nz, :2].T)  # [m] from the beam axis
-        radius = None if las["spot_radius_um"] is None else las["spot_radius_um"] * 1e-6
+        radius = None if las.spot_radius_um is None else las.spot_radius_um * 1e-6
         self.columns = state.new_columns(lat.irradiated_columns, nx * ny, mat.parameters["ambient_temperature_K"],
-                                         shares, beam.relative_fluence(self.column_radius, las["spatial_profile"],
+                                         shares, beam.relative_fluence(self.column_radius, las.spatial_profile,
                                                                        radius))
         self.padded = sweep.padded_arrays(self.sweep)
         self.partials = state.new_partials(nx * ny)
@@ -292,7 +275,7 @@ def output_schedule(end, interval, snapshot_times, marks=()):
 def pulse_marks(scene):
     """The times [s] a train's history holds exactly: the start and end of each pulse within the run, but
     the first start (one pulse: ())."""
-    if scene.get("laser.pulses") == 1:
+    if scene.laser.pulses == 1:
         return ()
     return tuple(sorted({t for window in scene.pulse_windows_s for t in window} - {0.0}))
 
@@ -330,8 +313,7 @@ def simulate(scene, progress=None, check_memory=True):
     range the model was validated over (before the run) and for a depth capped by the bottom of
     the box (after it); the output's ``warnings`` attribute lists them.
     """
-    laser, domain = scene.data["laser"], scene.data["domain"]
-    if domain["dimension"] == "auto" and laser["spatial_profile"] == "flat" and scene.get("numerics.reduce"):
+    if scene.domain.dimension == "auto" and scene.laser.spatial_profile == "flat" and scene.numerics.reduce:
         return _simulate_auto(scene, progress, check_memory)
     return _simulate_box(scene, progress, check_memory)
 
@@ -348,7 +330,7 @@ def _simulate_auto(scene, progress, check_memory):
         warnings.simplefilter("always", SphablateWarning)
         column = _simulate_box(scene, progress, check_memory, auto=(1, "1D column"))
     resolved = scene.resolved()[0]
-    dimension, reason = reduction.auto_dimension(resolved, scene_material(resolved),
+    dimension, reason = reduction.auto_dimension(resolved,
                                                  float(column["peak_surface_temperature"]))
     if dimension == 1:
         for item in caught:
@@ -372,12 +354,11 @@ def _simulate_auto(scene, progress, check_memory):
 def _simulate_box(scene, progress, check_memory, auto=None):
     """:func:`simulate` of the scene's box (``auto``: what ``dimension: auto`` stands for, see
     :func:`.reduction.plan`), or of its crater."""
-    laser, domain = scene.data["laser"], scene.data["domain"]
-    round_spot = laser["spatial_profile"] != "flat" and domain["dimension"] in (3, "auto")
-    model, crater_reason = scene.get("numerics.crater_model"), ""
-    if round_spot and model == "auto" and scene.get("numerics.reduce"):
+    round_spot = scene.laser.spatial_profile != "flat" and scene.domain.dimension in (3, "auto")
+    model, crater_reason = scene.numerics.crater_model, ""
+    if round_spot and model == "auto" and scene.numerics.reduce:
         resolved = scene.resolved()[0]
-        columns_hold, crater_reason = reduction.crater_columns(resolved, scene_material(resolved))
+        columns_hold, crater_reason = reduction.crater_columns(resolved)
         if columns_hold:
             return crater.simulate_columns(scene, crater_reason, progress, check_memory)
     elif round_spot and model == "columns":
@@ -392,10 +373,10 @@ def _simulate_box(scene, progress, check_memory, auto=None):
         warnings.warn(note, SphablateWarning, stacklevel=2)
     run = Run(scene, check_memory, auto)
     end = scene.end_time_s
-    probes = np.asarray(scene.get("output.probe_depths_um"), dtype=float) * 1e-6
+    probes = np.asarray(scene.output.probe_depths_um, dtype=float) * 1e-6
     marks = pulse_marks(scene)
     _, snap_t, stops = output_schedule(end, scene.history_interval_s,
-                                       [t * 1e-9 for t in scene.get("output.snapshot_times_ns")], marks)
+                                       [t * 1e-9 for t in scene.output.snapshot_times_ns], marks)
     exact = [t for t, is_history, is_snapshot in stops if is_snapshot or t == end or t in marks]
     names = ("time", "depth", "surface_temperature", "reflectivity", "intensity", "probe", "plume_transmission",
              "plume_temperature", "plume_vapour_share")
@@ -415,7 +396,7 @@ def _simulate_box(scene, progress, check_memory, auto=None):
     wall = time.perf_counter() - start - run.compile_time_s
     if run.depth_limited_by_box:
         note = (f"the removal front reached the bottom of the simulated box ({run.reduction.size_um[-1]:g} um "
-                f"deep, {scene.get('domain.boundary_layers')} sink layers): the depth "
+                f"deep, {scene.domain.boundary_layers} sink layers): the depth "
                 f"{float(run.column_depths()[0].mean()) * 1e6:.3f} um is a lower bound set by the box, not the "
                 "model's answer; make domain.size_um deeper")
         warnings.warn(note, SphablateWarning, stacklevel=2)

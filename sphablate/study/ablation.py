@@ -35,8 +35,7 @@ import pandas as pd
 import xarray as xr
 
 from sphablate.datasets import Card, load_cards
-from sphablate.scene import merge as _merge
-from sphablate.scene import undot as _undot
+from sphablate.schema import merge, undot
 
 from .plan import (
     Plan,
@@ -89,7 +88,7 @@ def _normalised_scene(scene: dict, material_cache: dict) -> dict:
                                     and isinstance(default, (int, float)) and float(value) == float(default))
         if not same:
             kept[key] = value
-    return _merge({k: v for k, v in scene.items() if k != "material_parameters"},
+    return merge({k: v for k, v in scene.items() if k != "material_parameters"},
                   {"material_parameters": kept}) if kept != overrides else scene
 
 
@@ -182,13 +181,13 @@ def make_ablation_plan(config: dict, plan: Plan | None = None, basedir: str | Pa
         for variant in names:
             pairs.append((dataset, variant))
             kind, overrides = known[variant]
-            scene_v = _normalised_scene(_merge(base, _undot(overrides)), material_cache)
+            scene_v = _normalised_scene(merge(base, undot(overrides)), material_cache)
             # validated once per (dataset, variant): the fluences differ only in laser.fluence_J_cm2
             # (positive floats from the grid), and a validation costs a material load
-            valid, dimension = validated_scene(_merge(scene_v, {"laser": {"fluence_J_cm2": grid[0]}}),
+            valid, dimension = validated_scene(merge(scene_v, {"laser": {"fluence_J_cm2": grid[0]}}),
                                                f"ablation: dataset {dataset}, variant {variant}")
             for fluence in grid:
-                data = _merge(valid, {"laser": {"fluence_J_cm2": float(fluence)}})
+                data = merge(valid, {"laser": {"fluence_J_cm2": float(fluence)}})
                 key = runs.add(condition, variant, fluence, data,
                                f"ablation: dataset {dataset}, variant {variant}, {fluence:g} J/cm2",
                                validated=(data, dimension), share=True, kind=kind)

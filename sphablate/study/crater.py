@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from sphablate.datasets import load_cards
-from sphablate.scene import merge as _merge
+from sphablate.schema import merge
 
 from .plan import Plan, RunSet, StudyError, _selected_ids, dataset_scene, fluence_grid, make_plan
 
@@ -55,7 +55,7 @@ def make_crater_plan(config: dict, plan: Plan | None = None, basedir: str | Path
                              "fluence_convention": settings["fluence_convention"]}
         box = spot_box(base, spot)
         for fluence in fluence_grid(card, int(settings["fluences_per_dataset"]), include_measured=False):
-            scene = _merge(_merge(base, box), {"laser": {**spot, "fluence_J_cm2": fluence}})
+            scene = merge(merge(base, box), {"laser": {**spot, "fluence_J_cm2": fluence}})
             key = runs.add(condition, CRATER_VARIANT, fluence, scene, f"crater of {dataset} at {fluence:g} J/cm2")
             entries.append({"dataset": dataset, "fluence": fluence, "run": key})
     return Plan(plan.study, {d: cards[d] for d in ids}, runs.runs, entries, [], [CRATER_VARIANT],
@@ -69,11 +69,11 @@ def spot_box(base: dict, spot: dict) -> dict:
 
     if spot.get("spatial_profile", "flat") == "flat":
         return {}
-    resolved = Scene.from_dict(_merge(base, {"laser": spot})).resolved()[0]
-    dx, layers = resolved.get("domain.spacing_um"), resolved.get("domain.boundary_layers")
+    resolved = Scene.from_dict(merge(base, {"laser": spot})).resolved()[0]
+    dx, layers = resolved.domain.spacing_um, resolved.domain.boundary_layers
     side = round(2 * (math.ceil(2.0 * spot["spot_radius_um"] / dx - 1e-9) + layers) * dx, 6)
     return {"domain": {"dimension": "auto" if base.get("domain", {}).get("dimension") == "auto" else 3,
-                       "size_um": [side, side, resolved.get("domain.size_um")[-1]]}}
+                       "size_um": [side, side, resolved.domain.size_um[-1]]}}
 
 
 def collect_craters(plan: Plan, run_files: dict):

@@ -46,8 +46,7 @@ import numpy as np
 
 from sphablate.datasets import FLUENCE_DECIMALS, Card, load_cards, run_fluence
 from sphablate.scene import Scene, SceneError
-from sphablate.scene import merge as _merge
-from sphablate.scene import undot as _undot
+from sphablate.schema import InputError, merge, undot
 
 __all__ = [
     "EVOLUTION", "FLUENCE_DECIMALS", "PREDICTION", "READING", "Batch", "Plan", "Run", "RunSet", "StudyError",
@@ -60,7 +59,7 @@ _TAG = re.compile(rf"^F(\d+)p(\d{{{FLUENCE_DECIMALS}}})$")
 _NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_-]*$")
 
 
-class StudyError(ValueError):
+class StudyError(InputError):
     """An inconsistent study config (unknown dataset, variant or figure entry)."""
 
 
@@ -396,7 +395,7 @@ def validated_scene(scene: dict, what: str) -> tuple[dict, int | str]:
         resolved = Scene.from_dict(scene)
     except SceneError as exc:
         raise StudyError(f"{what}: invalid scene:\n" + "\n".join(exc.errors)) from None
-    return resolved.data, resolved.get("domain.dimension")
+    return resolved.data, resolved.domain.dimension
 
 
 def dataset_scene(config: dict, card: Card, dataset: str) -> tuple[str, dict]:
@@ -406,13 +405,13 @@ def dataset_scene(config: dict, card: Card, dataset: str) -> tuple[str, dict]:
     the dataset's ``datasets.options.<id>.scene``. Variants or readings and fluences go on top.
     """
     options = config["datasets"].get("options") or {}
-    own_scene = _undot((options.get(dataset) or {}).get("scene") or {})
+    own_scene = undot((options.get(dataset) or {}).get("scene") or {})
     laser = {"wavelength_nm": card.wavelength_nm, "pulse_duration_ns": card.pulse_duration_ns}
     if card.solid_reflectivity is not None:
         laser["solid_reflectivity"] = card.solid_reflectivity
     laser.update(card.beam)
-    base = _merge(_undot(config.get("scene") or {}), {"laser": laser})
-    return condition_id(card, own_scene), _merge(base, own_scene)
+    base = merge(undot(config.get("scene") or {}), {"laser": laser})
+    return condition_id(card, own_scene), merge(base, own_scene)
 
 
 def model_names(config: dict) -> dict:
@@ -459,7 +458,7 @@ def _check_study_owned_keys(config: dict) -> None:
                  for i, sweep in enumerate((config.get("stability") or {}).get("sweeps") or [])]
     errors = []
     for where, overrides, keys in sections:
-        nested = _undot(overrides or {})
+        nested = undot(overrides or {})
         for key in keys:
             value = nested
             for part in key.split("."):
@@ -538,9 +537,9 @@ def make_plan(config: dict, basedir: str | Path = ".") -> Plan:
                 used_variants.append(variant)
             pairs.append((dataset, variant))
             kind, overrides = names[variant]
-            scene_v = _merge(base, _undot(overrides))
+            scene_v = merge(base, undot(overrides))
             for fluence in grid:
-                scene = _merge(scene_v, {"laser": {"fluence_J_cm2": fluence}})
+                scene = merge(scene_v, {"laser": {"fluence_J_cm2": fluence}})
                 key = runs.add(condition, variant, fluence, scene,
                                f"dataset {dataset}, variant {variant}, {fluence:g} J/cm2", kind=kind)
                 entries.append({"dataset": dataset, "variant": variant, "fluence": fluence, "run": key})
@@ -548,8 +547,8 @@ def make_plan(config: dict, basedir: str | Path = ".") -> Plan:
     evo_cfg = config["evolution"]
     evo_laser = {"wavelength_nm": evo_cfg["wavelength_nm"], "pulse_duration_ns": evo_cfg["pulse_duration_ns"],
                  "fluence_J_cm2": simulated_fluence(evo_cfg["fluence_J_cm2"])}
-    evo_res = _undot(evo_cfg.get("resolution") or {})
-    evo_scene = _merge(_merge(_merge(_undot(config.get("scene") or {}), evo_res), _undot(evo_cfg.get("scene") or {})),
+    evo_res = undot(evo_cfg.get("resolution") or {})
+    evo_scene = merge(merge(merge(undot(config.get("scene") or {}), evo_res), undot(evo_cfg.get("scene") or {})),
                        {"laser": evo_laser,
                         "output": {"snapshot_times_ns": list(evo_cfg["snapshot_times_ns"]),
                                    "probe_depths_um": list(evo_cfg["probe_depths_um"])}})

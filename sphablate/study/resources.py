@@ -49,8 +49,8 @@ def simulated_particles(scene: dict) -> int:
     mirror symmetry of the default reductions (``numerics.reduce``)."""
     s = Scene.from_dict(scene)
     n = run_particles(scene)
-    if s.get("numerics.reduce"):
-        n //= {1: 1, 2: 2, 3: 4, "auto": 4}[s.get("domain.dimension")]
+    if s.numerics.reduce:
+        n //= {1: 1, 2: 2, 3: 4, "auto": 4}[s.domain.dimension]
     return max(int(n), 1)
 
 
@@ -58,7 +58,7 @@ def run_threads(scene: dict, max_threads: dict, particles_per_thread: int = PART
     """numba threads of one run: one per ``particles_per_thread`` simulated particles
     (:func:`simulated_particles`), at least 1, at most ``max_threads[dimension]`` (config ``threads``:
     ``{1: .., 2: .., 3: ..}``, 'auto' counting as 3D)."""
-    dimension = Scene.from_dict(scene).get("domain.dimension")
+    dimension = Scene.from_dict(scene).domain.dimension
     limit = int(max_threads.get(3 if dimension == "auto" else dimension, 1))
     return max(1, min(limit, simulated_particles(scene) // max(1, int(particles_per_thread))))
 
@@ -73,7 +73,7 @@ def run_steps(scene: dict) -> int:
     explicit diffusion limit 0.3 dx^2 / :data:`DIFFUSIVITY_BOUND` (which binds at fine spacings), plus
     :data:`EXTRA_STEPS`."""
     s = Scene.from_dict(scene)
-    max_dt = s.get("numerics.max_time_step_s")
+    max_dt = s.numerics.max_time_step_s
     diffusion_dt = 0.3 * s.spacing_m**2 / DIFFUSIVITY_BOUND
     return int(math.ceil(round(max(2 * s.end_time_s / max_dt, s.end_time_s / diffusion_dt), 6))) + EXTRA_STEPS
 
@@ -104,10 +104,10 @@ def run_mem_mb(scene: dict) -> int:
     from sphablate.solver.resources import memory_estimate
 
     s = Scene.from_dict(scene)
-    dimension = s.get("domain.dimension")
+    dimension = s.domain.dimension
     lattice = Lattice(s.lattice_shape, s.spacing_m, 3 if dimension == "auto" else dimension,
-                      s.get("domain.boundary_layers"), s.get("domain.smoothing_length_ratio"))
-    estimate = memory_estimate(lattice.n_particles, lattice.padded_layout[4], len(s.get("output.snapshot_times_ns")))
+                      s.domain.boundary_layers, s.domain.smoothing_length_ratio)
+    estimate = memory_estimate(lattice.n_particles, lattice.padded_layout[4], len(s.output.snapshot_times_ns))
     return int(math.ceil((estimate / 1e6 + JOB_WRAPPER_MB) / 100) * 100)
 
 

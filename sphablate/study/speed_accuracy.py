@@ -19,8 +19,7 @@ import numpy as np
 from sphablate.analysis.convergence import ASYMPTOTIC_ORDERS, convergence, pareto_front, recommend
 from sphablate.datasets import load_cards
 from sphablate.io import provenance_attrs
-from sphablate.scene import merge as _merge
-from sphablate.scene import undot as _undot
+from sphablate.schema import merge, undot
 
 from .plan import Plan, RunSet, StudyError, _check_name, _number_tag, dataset_scene, make_plan, simulated_fluence
 
@@ -65,7 +64,7 @@ def make_speed_accuracy_plan(config: dict, plan: Plan | None = None, basedir: st
         return None
     plan = plan or make_plan(config, basedir)
     all_cards = load_cards(Path(basedir) / config["datasets_dir"])
-    extra_scene = _undot(section.get("scene") or {})
+    extra_scene = undot(section.get("scene") or {})
     domain = dict(section.get("domain") or {})
     size = list(domain.get("size_um", [4.8, 4.8, 10.4]))
     boundary_um = float(section.get("boundary_um", 0.4))
@@ -91,7 +90,7 @@ def make_speed_accuracy_plan(config: dict, plan: Plan | None = None, basedir: st
         names.append(name)
         condition, scene0 = dataset_scene(config, card, dataset)
         fluence = simulated_fluence(item["fluence_J_cm2"])
-        scene0 = _merge(_merge(scene0, extra_scene), _undot(item.get("scene") or {}))
+        scene0 = merge(merge(scene0, extra_scene), undot(item.get("scene") or {}))
         spacings = [float(s) for s in item.get("spacings_um", section["spacings_um"])]
         for dx in spacings:
             bad = [x for x in [*size, boundary_um] if not _is_multiple(x, dx)]
@@ -114,7 +113,7 @@ def make_speed_accuracy_plan(config: dict, plan: Plan | None = None, basedir: st
             variant = speed_accuracy_variant(*ident)
             if item.get("scene"):  # a scene of its own: its runs apart from other scenes on the same laser
                 variant += f"_{name}"
-            scene = _merge(scene0, {
+            scene = merge(scene0, {
                 "domain": {**domain, "size_um": size, "spacing_um": dx,
                            "boundary_layers": int(round(boundary_um / dx)),
                            "smoothing_length_ratio": ident[1]},

@@ -14,8 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sphablate.scene import merge as _merge
-from sphablate.scene import undot as _undot
+from sphablate.schema import merge, undot
 
 from .plan import Plan, Run, StudyError, make_plan, simulated_fluence, validated_scene
 
@@ -38,7 +37,7 @@ def make_stability_plan(config: dict, plan: Plan | None = None, basedir: str | P
     if not section:
         return None
     plan = plan or make_plan(config, basedir)
-    common = _undot(config.get("scene") or {})
+    common = undot(config.get("scene") or {})
     runs: dict = {}
     entries = []
     seen = set()
@@ -47,13 +46,13 @@ def make_stability_plan(config: dict, plan: Plan | None = None, basedir: str | P
         if not re.match(r"^[A-Za-z0-9][A-Za-z0-9_]*$", name) or name in seen:
             raise StudyError(f"stability.sweeps: name {name!r} must be unique, letters, digits and _ only")
         seen.add(name)
-        scene0 = _merge(common, _undot(sweep.get("scene") or {}))
+        scene0 = merge(common, undot(sweep.get("scene") or {}))
         for fluence in sorted({simulated_fluence(f) for f in sweep["fluences_J_cm2"]}):
-            scene = _merge(scene0, {"laser": {"fluence_J_cm2": fluence}})
+            scene = merge(scene0, {"laser": {"fluence_J_cm2": fluence}})
             data, dimension = validated_scene(scene, f"stability sweep {name}, {fluence:g} J/cm2")
             end_ns = data["numerics"]["end_time_ns"] or data["laser"]["pulse_duration_ns"]
             # one snapshot at the end time (<= end time by construction: the scene stays valid)
-            data = _merge(data, {"output": {"snapshot_times_ns": [float(end_ns)]}})
+            data = merge(data, {"output": {"snapshot_times_ns": [float(end_ns)]}})
             run = Run(name, STABILITY_VARIANT, fluence, data, dimension)
             runs[run.key] = run
             entries.append({"sweep": name, "fluence": fluence, "run": run.key,
@@ -78,7 +77,7 @@ def check_stability_run(ds, energy_tolerance: float = 1e-9, expect_zero_depth: b
     scene = Scene.from_dict(load_yaml(ds.attrs["scene"]))
     finite = all(bool(np.all(np.isfinite(v.values))) for v in ds.data_vars.values() if v.dtype.kind == "f")
     tc = float(ds.attrs["critical_temperature_K"])
-    tol_T = float(scene.get("numerics.max_temperature_change_K"))
+    tol_T = float(scene.numerics.max_temperature_change_K)
     max_T = math.nan
     removed = 0
     mass_ok = True
@@ -97,8 +96,8 @@ def check_stability_run(ds, energy_tolerance: float = 1e-9, expect_zero_depth: b
            "finite": finite, "max_T_target_K": max_T, "peak_surface_T_K": peak, "Tc_K": tc,
            "T_limit_K": tc + tol_T,
            "temperature_ok": bool((not math.isfinite(max_T) or max_T <= tc + tol_T) and peak <= tc + tol_T),
-           "end_time_ns": scene.end_time_s * 1e9, "max_time_step_s": float(scene.get("numerics.max_time_step_s")),
-           "floor_steps": int(math.ceil(round(scene.end_time_s / scene.get("numerics.max_time_step_s"), 6)))}
+           "end_time_ns": scene.end_time_s * 1e9, "max_time_step_s": float(scene.numerics.max_time_step_s),
+           "floor_steps": int(math.ceil(round(scene.end_time_s / scene.numerics.max_time_step_s, 6)))}
     if expect_zero_depth:
         row["zero_ok"] = bool(
             depth == 0.0

@@ -54,8 +54,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sphablate.scene import merge as _merge
-from sphablate.scene import undot as _undot
+from sphablate.schema import merge, undot
 
 from .plan import (
     PREDICTION,
@@ -173,8 +172,9 @@ def _resolved_value(key: str, scene: dict):
     for part in parts:
         value = value[part]
     if value is None and key == "laser.solid_reflectivity":
-        material = materials.load(scene["material"], overrides=scene.get("material_parameters") or {})
-        return float(material.solid_reflectivity(scene["laser"]["wavelength_nm"] * 1e-9))
+        from sphablate.scene import Scene
+
+        return Scene.from_dict(scene).solid_reflectivity()
     return value
 
 
@@ -338,7 +338,7 @@ def sample_overrides(plan: UncertaintyPlan, condition: str, sample: int) -> dict
 
 def run_scene(scene: dict, overrides: dict, fluence: float) -> dict:
     """``scene`` (no fluence) with a design row's dotted ``overrides`` and ``fluence`` [J/cm2]."""
-    return _merge(_merge(scene, _undot(overrides)), {"laser": {"fluence_J_cm2": float(fluence)}})
+    return merge(merge(scene, undot(overrides)), {"laser": {"fluence_J_cm2": float(fluence)}})
 
 
 def sample_scene(plan: UncertaintyPlan, condition: str, sample: int, fluence: float) -> dict:
@@ -388,16 +388,16 @@ def make_uncertainty_plan(config: dict, plan: Plan | None = None, basedir: str |
     include_measured = config.get("include_measured_fluences", True)
     conditions: dict = {}
     runs = RunSet(plan.runs)
-    full = _undot(config["variants"]["full"] or {})
+    full = undot(config["variants"]["full"] or {})
     for dataset in ids:
         card = plan.cards[dataset]
         condition, base = dataset_scene(config, card, dataset)
-        base = _merge(base, full)
+        base = merge(base, full)
         grid = fluence_grid(card, n_points, card.points()["fluence_J_cm2"].tolist(), include_measured,
                             extra.get(dataset, ()))
         cond = conditions.get(condition)
         if cond is None:
-            scene, _ = validated_scene(_merge(base, {"laser": {"fluence_J_cm2": grid[0]}}),
+            scene, _ = validated_scene(merge(base, {"laser": {"fluence_J_cm2": grid[0]}}),
                                        f"uncertainty: dataset {dataset}")
             del scene["laser"]["fluence_J_cm2"]
             cond = conditions[condition] = Condition(condition, scene, [], [], {})
@@ -405,7 +405,7 @@ def make_uncertainty_plan(config: dict, plan: Plan | None = None, basedir: str |
         cond.dataset_fluences[dataset] = grid
         cond.fluences = sorted({*cond.fluences, *grid})
     for cond in conditions.values():
-        cond.predictions = [runs.add(cond.name, "full", f, _merge(cond.scene, {"laser": {"fluence_J_cm2": f}}),
+        cond.predictions = [runs.add(cond.name, "full", f, merge(cond.scene, {"laser": {"fluence_J_cm2": f}}),
                                      f"uncertainty: the nominal prediction of {cond.name} at {f:g} J/cm2",
                                      kind=PREDICTION, share=True) for f in cond.fluences]
     used = {key for cond in conditions.values() for key in cond.predictions}
@@ -425,7 +425,7 @@ def _check_extremes(plan: UncertaintyPlan, cond: Condition) -> None:
     for inp in plan.inputs:
         ends = inp.distribution["values"] if inp.categorical else [inp.value(0.0, nominal), inp.value(1.0, nominal)]
         for value in ends:
-            scene = _merge(_merge(nominal, _undot(inp.overrides(value))), {"laser": {"fluence_J_cm2": 1.0}})
+            scene = merge(merge(nominal, undot(inp.overrides(value))), {"laser": {"fluence_J_cm2": 1.0}})
             validated_scene(scene, f"uncertainty.inputs.{inp.name} = {value!r} ({cond.name})")
 
 
@@ -490,7 +490,7 @@ def run_job(params: str, spacings_um, progress=None):
                 values[name][i, k] = float(run[name])
             for name in ("depth_limited_by_box", "wall_time_s", "critical_temperature_K"):
                 values[name][i, k] = float(run.attrs[name])
-            for name, value in c8_observables(run, scene.get("laser.pulse_duration_ns")).items():
+            for name, value in c8_observables(run, scene.laser.pulse_duration_ns).items():
                 values[name][i, k] = value
             if progress:
                 progress(i * shape[1] + k + 1, total, f"sample {sample} at {fluence:g} J/cm2: "
