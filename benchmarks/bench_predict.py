@@ -2,7 +2,7 @@
 
 For the six scenes the prediction is held against (tests/test_prediction.py), the prediction (the refinement
 from 0.2 um until converged, in one process after a warm-up run, so the compile is excluded) and the
-finite-volume solve of the same 1D problem with removal (sphablate.analysis.finite_volume, at the cell size the
+finite-volume solve of the same 1D problem with removal (sphablate.verification.finite_volume, at the cell size the
 test uses); prints per scene the spacings and depths of the refinement, the predicted depth, its
 discretisation error, its wall time, the reference depth and the relative difference, as JSON.
 
@@ -18,7 +18,7 @@ import json
 import platform
 import time
 
-from sphablate.analysis.finite_volume import solve_ablation
+from sphablate.verification.finite_volume import solve_ablation
 from sphablate.prediction import predict, prediction_scene
 from sphablate.scene import Scene
 

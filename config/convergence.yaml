@@ -24,10 +24,6 @@ speed_accuracy:
     - {name: c532_10ns_15_paper_pairs, dataset: colina2011_532nm_10ns, fluence_J_cm2: 15,
        scene: {physics: {dielectric_transition_pairs: particle}}}
   domain: {dimension: 1, size_um: [8.0]}
-  boundary_um: 0.4
   spacings_um: [0.4, 0.2, 0.1, 0.05, 0.025]
-  base: {smoothing_length_ratio: 1.5, max_time_step_s: 5.0e-12, reduce: true}
   # a --configfile is merged over config/config.yaml key by key: the base values here leave no sweep
   sweeps: {smoothing_length_ratio: [1.5], max_time_step_s: [5.0e-12], reduce: [true]}
-  tolerance: 0.02
-  cost: pair_steps

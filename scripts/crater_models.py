@@ -6,7 +6,7 @@ fluence range as the peak fluence and for each spot radius w, runs the crater bo
 one JSON line per pair: what the automatic choice would be and why, the central depth, crater volume
 and diameter of each model, their relative differences and wall times, and the column profile::
 
-    python scripts/crater_models.py [--config config/config.yaml] [--radius 3 --radius 10]
+    python scripts/crater_models.py [--config config/quick.yaml] [--radius 3 --radius 10]
         [--spacing 0.2] [--dataset lutey2013_1064nm_0p5ns ...]
 
 Not a test: a 3D run of a 10 um spot takes minutes.
@@ -18,12 +18,11 @@ import math
 import time
 import warnings
 
-import yaml
-
 from sphablate.datasets import load_cards
 from sphablate.errors import SphablateWarning
 from sphablate.scene import Scene
 from sphablate.solver import simulate
+from sphablate.study.config import load_config
 from sphablate.study.plan import dataset_scene
 
 
@@ -42,12 +41,13 @@ def crater(scene: Scene, model: str) -> tuple[dict, float]:
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--config", default="config/config.yaml")
+    parser.add_argument("--config", action="append", default=[], metavar="OVERLAY.yaml",
+                        help="a config overlay merged over config/config.yaml, as snakemake --configfile (repeatable)")
     parser.add_argument("--radius", type=float, action="append", help="1/e^2 radius w [um] (default 3 and 10)")
     parser.add_argument("--spacing", type=float, default=0.2, help="particle spacing [um] (default 0.2)")
     parser.add_argument("--dataset", action="append", help="dataset id (default: one per laser condition)")
     args = parser.parse_args()
-    config = yaml.safe_load(open(args.config))
+    config = load_config(*args.config)
     cards = load_cards()
     chosen = args.dataset or list({(c.wavelength_nm, c.pulse_duration_ns): i for i, c in cards.items()}.values())
     for dataset in chosen:

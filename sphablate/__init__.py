@@ -6,14 +6,10 @@
 0.048
 """
 
-from importlib.metadata import PackageNotFoundError, version
-
 from ._cache import configure_numba_cache
+from ._version import __version__
 
-try:
-    __version__ = version("sphablate")
-except PackageNotFoundError:  # running from a source tree that is not installed
-    __version__ = "0.0.0+unknown"
+__all__ = ["NUMBA_CACHE_DIR", "Scene", "__version__", "simulate"]
 
 NUMBA_CACHE_DIR = configure_numba_cache()
 

@@ -33,7 +33,7 @@ def provenance_attrs(created_by: str) -> dict:
     ``history`` (UTC time and ``created_by``) and ``references``."""
     from datetime import datetime, timezone
 
-    from sphablate import __version__
+    from sphablate._version import __version__
 
     stamp = datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
     return {"Conventions": "CF-1.8", "source": f"sphablate {__version__}", "history": f"{stamp} {created_by}",

@@ -7,7 +7,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 import xarray as xr
-import yaml
 
 from sphablate.study import StudyError, ablation, make_ablation_plan, make_plan
 
@@ -220,10 +219,9 @@ def test_claims_settings():
 
 
 def _config(name):
-    config = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
-    if name == "quick":
-        config.update(yaml.safe_load((REPO / "config" / "quick.yaml").read_text()))
-    return config
+    from sphablate.study.config import load_config
+
+    return load_config(*(["config/quick.yaml"] if name == "quick" else []), root=REPO)
 
 
 @pytest.mark.parametrize("name", ["paper", "quick"])

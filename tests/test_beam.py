@@ -190,11 +190,10 @@ def test_the_step_between_pulses_does_not_cross_a_pulse():
 def _config():
     from pathlib import Path
 
-    import yaml
+    from sphablate.study.config import load_config
 
     repo = Path(__file__).resolve().parents[1]
-    config = {**yaml.safe_load((repo / "config" / "config.yaml").read_text()),
-              **yaml.safe_load((repo / "config" / "quick.yaml").read_text())}
+    config = load_config("config/quick.yaml", root=repo)
     config["datasets_dir"] = str(repo / "data" / "experimental")
     return config, repo
 

@@ -16,13 +16,13 @@ from importlib import resources
 from pathlib import Path
 
 import pytest
-import yaml
 
 from sphablate import materials
 from sphablate.io import load_dataset, write_netcdf_atomic
 from sphablate.materials.tables import optics_table, property_table
 from sphablate.scene import Scene
 from sphablate.study import depth_cube, make_plan
+from sphablate.study.config import load_config
 
 REPO = Path(__file__).resolve().parents[1]
 EMPTY_TABLE = '<?xml version="1.0"?><{0}><version_number>0</version_number><date>2026-01-01</date></{0}>'
@@ -56,10 +56,7 @@ def _shielded_rough_file(path):
 
 
 def _depths_file(path):
-    from snakemake.utils import update_config
-
-    config = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
-    update_config(config, yaml.safe_load((REPO / "config" / "quick.yaml").read_text()))
+    config = load_config("config/quick.yaml", root=REPO)
     plan = make_plan(config, REPO)
     # made-up scalars: this test is about the file format, not the numbers
     values = {"ablation_depth": 1e-7, "depth_phase_explosion": 0.0, "depth_evaporation": 1e-7,
@@ -71,12 +68,9 @@ def _depths_file(path):
 
 def _uncertainty_file(path):
     """uncertainty.nc of a tiny design (4 band rows, N = 2 Saltelli rows of one varied input, one fluence)."""
-    from snakemake.utils import update_config
-
     from sphablate.study import uncertainty as uq
 
-    config = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
-    update_config(config, yaml.safe_load((REPO / "config" / "quick.yaml").read_text()))
+    config = load_config("config/quick.yaml", root=REPO)
     config["fluence_points"] = 1
     config["uncertainty"].update(band_samples=4, sobol_base_samples=2, fluence_points=1, extra_fluences={},
                                  datasets=["lutey2013_1064nm_0p5ns"],

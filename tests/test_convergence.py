@@ -5,7 +5,6 @@ import math
 
 import numpy as np
 import pytest
-import yaml
 
 from sphablate.analysis import convergence as cv
 from sphablate.study import StudyError, make_plan, make_speed_accuracy_plan, make_stability_plan
@@ -93,8 +92,9 @@ def test_pareto_front_and_recommendation():
 
 @pytest.fixture(scope="module")
 def paper_config():
-    with open("config/config.yaml") as f:
-        return yaml.safe_load(f)
+    from sphablate.study.config import load_config
+
+    return load_config()
 
 
 def test_speed_accuracy_plan_keeps_the_geometry_and_names_runs(paper_config):

@@ -8,6 +8,7 @@ import pytest
 
 from sphablate import cli, datasets
 from sphablate.datasets import DatasetError
+from sphablate.study.config import complete_config
 
 REPO = Path(__file__).resolve().parents[1]
 DATA = REPO / "data" / "experimental"
@@ -292,8 +293,9 @@ def test_two_points_on_one_run_are_refused_by_the_importer_the_points_file_and_t
         datasets.load_points(card.points_path)
     with pytest.raises(DatasetError, match="more than one point at 15 J/cm2"):
         datasets.check_all(data_dir)
-    config = {"study": "t", "datasets_dir": str(data_dir), "fluence_points": 2, "scene": {},
-              "variants": {"full": {}}, "datasets": {"select": ["colina2011_1064nm_35ns"]}}
+    config = complete_config({"study": "t", "datasets_dir": str(data_dir), "fluence_points": 2, "scene": {},
+                              "variants": {"full": {}}, "datasets": {"select": ["colina2011_1064nm_35ns"]}},
+                             Path(__file__).resolve().parents[1])
     with pytest.raises((DatasetError, StudyError), match="more than one point at 15 J/cm2"):
         make_plan(config)
     frame = datasets.import_wpd(write_export(tmp_path / "ok.csv", "14.99998,0.5\n20,0.7\n"), card, replace=True)

@@ -1,10 +1,10 @@
-"""The continuum reference (sphablate.analysis.finite_volume): energy audit with removal, convergence in the cell
+"""The continuum reference (sphablate.verification.finite_volume): energy audit with removal, convergence in the cell
 size, and the no-removal heat problem."""
 
 import pytest
 
-from sphablate.analysis.finite_volume import ablation_grid, solve_ablation
 from sphablate.scene import Scene
+from sphablate.verification.finite_volume import ablation_grid, solve_ablation
 
 
 def _column(wavelength, pulse, fluence, depth_um=4.0):

@@ -11,12 +11,12 @@ import shutil
 from pathlib import Path
 
 import numpy as np
-import yaml
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from sphablate.analysis.metrics import OK, metrics_table
 from sphablate.study import depth_cube, fluence_tag, make_plan, simulated_fluence
+from sphablate.study.config import load_config
 
 REPO = Path(__file__).resolve().parents[1]
 SYNTHETIC_ID = "synthetic_test_515nm_10ns"
@@ -30,7 +30,7 @@ def _plan(tmp_path, fluences):
     (data / f"{SYNTHETIC_ID}.yaml").write_text(card)
     rows = "".join(f"{f!r},0.1,,SYNTHETIC (not measured)\n" for f in fluences)
     (data / f"{SYNTHETIC_ID}.csv").write_text("fluence_J_cm2,depth_um,depth_err_um,note\n" + rows)
-    config = yaml.safe_load((REPO / "config/quick.yaml").read_text())
+    config = load_config("config/quick.yaml", root=REPO)
     config.update(datasets_dir=str(data), datasets={"select": [SYNTHETIC_ID]}, depth_figures=[])
     return make_plan(config, "/")
 

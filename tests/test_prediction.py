@@ -7,10 +7,10 @@ import numpy as np
 import pytest
 
 from sphablate import cli
-from sphablate.analysis.finite_volume import solve_ablation
 from sphablate.prediction import _settled, column_depth_um, predict, prediction_scene
 from sphablate.scene import Scene
 from sphablate.solver import simulate
+from sphablate.verification.finite_volume import solve_ablation
 
 
 def _laser(wavelength, pulse, fluence, **extra):

@@ -67,13 +67,10 @@ def test_runtime_from_particles_time_and_threads():
 @pytest.mark.parametrize("config", ["config/config.yaml", "config/quick.yaml"])
 def test_every_run_of_the_studies_fits_a_small_node(config):
     """The requests stay modest: every run of both studies fits a 4 GB, 1-hour slot."""
-    import yaml
-
     from sphablate.study import make_plan
+    from sphablate.study.config import load_config
 
-    base = yaml.safe_load(open("config/config.yaml"))
-    cfg = {**base, **yaml.safe_load(open(config))}
-    plan = make_plan(cfg)
+    plan = make_plan(load_config(config))
     for run in plan.runs.values():
         scenes = run_scenes(run)  # a prediction: its column at every spacing of the refinement
         assert all(500 <= run_mem_mb(scene) <= 4000 for scene in scenes)

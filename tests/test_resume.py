@@ -17,6 +17,8 @@ import pytest
 import xarray as xr
 import yaml
 
+from sphablate.study.config import load_config
+
 REPO = Path(__file__).resolve().parents[1]
 SYNTHETIC = REPO / "tests" / "data" / "synthetic"
 TARGETS = ["results/resume/depths.nc", "results/resume/metrics.csv"]
@@ -30,7 +32,7 @@ def _workdir(tmp_path, name):
         (shutil.copytree if source.is_dir() else shutil.copy)(source, work / item)
     for path in SYNTHETIC.iterdir():
         shutil.copy(path, work / "data" / "experimental" / path.name)
-    config = yaml.safe_load((REPO / "config" / "quick.yaml").read_text())
+    config = load_config("config/quick.yaml", root=REPO)
     config.update(study="resume", fluence_points=6, numba_cache_dir=str(REPO / ".numba_cache"))
     config["datasets"] = {"select": ["synthetic_test_515nm_10ns"]}
     config["readings"] = {}

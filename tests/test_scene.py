@@ -339,7 +339,7 @@ def test_domain_view_is_resolved_never_auto():
 
 def test_views_refuse_unknown_names_and_assignment(defaults):
     with pytest.raises(AttributeError, match="did you mean laser.fluence_J_cm2"):
-        defaults.laser.fluense_J_cm2
+        _ = defaults.laser.fluense_J_cm2
     with pytest.raises(AttributeError, match="with_updates"):
         defaults.laser.fluence_J_cm2 = 1.0
     assert defaults.domain.size_um == (4.8, 4.8, 10.4)  # lists come as tuples: a view cannot be changed

@@ -36,6 +36,7 @@ sys.path.insert(0, str(Path(__file__).parent / "slurm"))
 import localslurm  # noqa: E402
 
 from sphablate import _cache  # noqa: E402
+from sphablate.study.config import load_config  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 STUDY = "slurmtest"
@@ -153,7 +154,6 @@ def _comparable(path: Path):
 
 def test_small_study_through_slurm_equals_local(slurm, tmp_path, capsys):
     import xarray as xr
-    import yaml
 
     from sphablate.study import make_plan, run_mem_mb
     from sphablate.study.plan import batches
@@ -173,12 +173,10 @@ def test_small_study_through_slurm_equals_local(slurm, tmp_path, capsys):
     assert jobs, "SLURM saw no job"
     assert {job["state"] for job in jobs} == {"COMPLETED"}, jobs
     simulate = [job for job in jobs if job["comment"].startswith("rule_simulate")]
-    config = {}
-    for name in ["config/config.yaml", *CONFIGS]:
-        config = _deep_merge(config, yaml.safe_load((slurm_dir / name).read_text()))
+    config = load_config(*CONFIGS, root=slurm_dir)
     plan = make_plan(config, basedir=slurm_dir)
-    assert sum(len(b.runs) for b in batches([plan], config.get("run_batches", 2))) == N_RUNS
-    expected = batches([plan], config.get("run_batches", 2))
+    assert sum(len(b.runs) for b in batches([plan], config["run_batches"])) == N_RUNS
+    expected = batches([plan], config["run_batches"])
     assert len(simulate) == len(expected), [job["comment"] for job in jobs]
     assert any(job["comment"].startswith("rule_depths") for job in jobs)
     evolution = [job for job in simulate if "_evolution_" in job["comment"]]
@@ -197,9 +195,3 @@ def test_small_study_through_slurm_equals_local(slurm, tmp_path, capsys):
         for name in a.data_vars:
             np.testing.assert_array_equal(a[name].values, b[name].values, err_msg=name)
 
-
-def _deep_merge(base: dict, update: dict) -> dict:
-    out = dict(base)
-    for key, value in (update or {}).items():
-        out[key] = _deep_merge(out[key], value) if isinstance(value, dict) and isinstance(out.get(key), dict) else value
-    return out

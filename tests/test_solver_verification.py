@@ -8,6 +8,7 @@ from sphablate import materials
 from sphablate.physics.laser import fluence_between, intensity, peak_intensity
 from sphablate.solver import Run, simulate
 from sphablate.solver.lattice import ACTIVE
+from sphablate.verification.duhamel import surface_temperature
 
 K, RHO, CP = 237.0, 2700.0, 897.0  # the material's 300 K values, used by constant-property runs
 
@@ -43,19 +44,6 @@ def test_conduction_conserves_enthalpy_to_round_off(make_scene, pure_conduction,
     assert run.fields.T.std() < 0.5 * initial_spread
 
 
-def _surface_temperature_duhamel(t, fluence, duration, R):
-    """Semi-infinite body, constant properties, surface flux q = (1 - R) I(t):
-
-    T_s(t) = T_0 + 1 / sqrt(pi k rho c) int_0^t q(s) / sqrt(t - s) ds, with s = t - u^2 removing the singularity.
-    """
-    out = []
-    for ti in t:
-        u = np.linspace(0.0, np.sqrt(ti), 4001)
-        q = np.array([(1 - R) * intensity(ti - x * x, fluence, duration) for x in u])
-        out.append(300.0 + np.trapezoid(2 * q, u) / np.sqrt(np.pi * K * RHO * CP))
-    return np.array(out)
-
-
 def test_1d_surface_temperature_converges_to_the_analytic_solution(make_scene, pure_conduction):
     """Constant properties, no removal, 1D: surface temperature against the Duhamel integral.
 
@@ -71,7 +59,7 @@ def test_1d_surface_temperature_converges_to_the_analytic_solution(make_scene, p
                            physics=pure_conduction, output={"probe_depths_um": [0.0]})
         ds = simulate(scene)
         late = ds.time.values >= 2e-9
-        exact = _surface_temperature_duhamel(ds.time.values[late], 0.5e4, 10e-9, ds.attrs["solid_reflectivity"])
+        exact = surface_temperature(ds.time.values[late], 0.5e4, 10e-9, ds.attrs["solid_reflectivity"], K, RHO, CP)
         assert exact.max() < 933.0  # stays solid: the analytic solution applies
         errors.append(np.max(np.abs(ds.surface_temperature.values[late] - exact)) / np.max(exact - 300.0))
     orders = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
@@ -174,13 +162,13 @@ def test_boundary_particles_stay_at_300K_and_absorb_heat(make_scene):
 def test_melting_surface_temperature_converges_to_the_finite_volume_reference(make_scene):
     """515 nm, 10 ns, 2 J/cm2, no removal (the surface melts): the SPH surface particle's peak
     temperature against an independent finite-volume solution of the same 1D problem with the same
-    material laws (sphablate.analysis.finite_volume, converged to ~0.03 % on its nm grid).
+    material laws (sphablate.verification.finite_volume, converged to ~0.03 % on its nm grid).
 
     Measured (docs/solver.md, Verification): error of the peak rise -24.3 / -11.1 / -4.9 % at
     dx = 0.2 / 0.1 / 0.05 um, observed order 1.1-1.2 (the particle is the mean over its spacing
     of a profile that is steepest at the surface).
     """
-    from sphablate.analysis.finite_volume import geometric_grid, solve_column
+    from sphablate.verification.finite_volume import geometric_grid, solve_column
 
     laser = {"wavelength_nm": 515, "pulse_duration_ns": 10, "fluence_J_cm2": 2.0}
     physics = {"evaporation": False, "phase_explosion": False}

@@ -8,8 +8,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 import xarray as xr
-import yaml
-from snakemake.utils import update_config
 
 from sphablate import materials
 from sphablate.analysis.metrics import band_scores
@@ -19,15 +17,13 @@ from sphablate.scene import Scene
 from sphablate.solver import simulate
 from sphablate.study import StudyError
 from sphablate.study import uncertainty as uq
+from sphablate.study.config import load_config
 
 REPO = Path(__file__).resolve().parents[1]
 
 
 def _config(quick=True):
-    config = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
-    if quick:
-        update_config(config, yaml.safe_load((REPO / "config" / "quick.yaml").read_text()))
-    return config
+    return load_config(*(["config/quick.yaml"] if quick else []), root=REPO)
 
 
 # --------------------------------------------------------------------------

@@ -21,6 +21,7 @@ import yaml
 from sphablate import datasets
 from sphablate.io import load_dataset
 from sphablate.study import EVOLUTION, StudyError, condition_id, fluence_grid, fluence_tag, make_plan, parse_fluence_tag
+from sphablate.study.config import load_config
 from sphablate.study.plan import batches
 from sphablate.study.uncertainty import make_uncertainty_plan
 
@@ -30,16 +31,12 @@ SYNTHETIC_ID = "synthetic_test_515nm_10ns"
 
 
 def paper_config():
-    return yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+    return load_config(root=REPO)
 
 
 def quick_config():
     """config/quick.yaml merged over config/config.yaml, as Snakemake merges a --configfile."""
-    from snakemake.utils import update_config
-
-    config = paper_config()
-    update_config(config, yaml.safe_load((REPO / "config" / "quick.yaml").read_text()))
-    return config
+    return load_config("config/quick.yaml", root=REPO)
 
 
 # --------------------------------------------------------------------------
@@ -288,15 +285,56 @@ def test_synthetic_dataset_reaches_depths_and_metrics(tmp_path):
 
 
 def test_a_schema_error_names_its_key_path():
-    from sphablate.study.plan import StudyError, check_config
+    from sphablate.study.config import complete_config
+    from sphablate.study.plan import StudyError
 
     config = quick_config()
     config["ablation"]["extra_fluences"] = {"colina2011_1064nm_35ns": [-1.0]}
     config["fluence_points"] = "eight"
     with pytest.raises(StudyError) as error:
-        check_config(config, REPO / "workflow" / "schemas" / "config.schema.yaml")
+        complete_config(config, REPO)
     lines = str(error.value).splitlines()
     assert any(line.startswith("config ablation.extra_fluences.colina2011_1064nm_35ns[0] = -1.0: ") for line in lines)
     assert any(line.startswith('config fluence_points = "eight": ') for line in lines), lines
-    check_config(quick_config(), REPO / "workflow" / "schemas" / "config.schema.yaml")  # the shipped configs pass
-    check_config(paper_config(), REPO / "workflow" / "schemas" / "config.schema.yaml")
+    complete_config(quick_config(), REPO)  # the shipped configs pass
+    complete_config(paper_config(), REPO)
+
+
+def _restated(overlay: dict, base: dict, path: str = "") -> list[str]:
+    """Dotted keys of ``overlay`` whose value equals what merging it over ``base`` would keep anyway."""
+    same = []
+    for key, value in overlay.items():
+        where = f"{path}.{key}" if path else str(key)
+        if key not in base:
+            continue
+        if isinstance(value, dict) and isinstance(base[key], dict) and value:
+            same += _restated(value, base[key], where)
+        elif value == base[key]:
+            same.append(where)
+    return same
+
+
+@pytest.mark.parametrize("overlay", sorted(p.name for p in (REPO / "config").glob("*.yaml") if p.name != "config.yaml"))
+def test_an_overlay_config_holds_only_its_differences(overlay):
+    """An overlay restates no value of config/config.yaml: a changed default then reaches every study."""
+    base = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+    assert _restated(yaml.safe_load((REPO / "config" / overlay).read_text()), base) == []
+
+
+def _contains(big, small) -> bool:
+    """Whether ``big`` holds every key and value of ``small`` (mappings compared key by key)."""
+    if isinstance(small, dict):
+        return isinstance(big, dict) and all(key in big and _contains(big[key], value) for key, value in small.items())
+    return big == small
+
+
+def test_load_config_merges_as_snakemake_and_fills_the_schema_defaults():
+    from snakemake.utils import update_config
+
+    expected = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+    update_config(expected, yaml.safe_load((REPO / "config" / "quick.yaml").read_text()))
+    config = quick_config()
+    assert _contains(config, expected)
+    assert config["uncertainty"]["band_samples"] == 16 and config["uncertainty"]["conf_level"] == 0.95  # defaulted
+    assert config["crater"]["fluence_convention"] == "peak" and config["run_batches"] == 2
+    assert not _contains(config, {"crater": {"radii": 31}})  # the overlay's own value, not the default

@@ -1,4 +1,4 @@
-"""The numba SPH solver: lattice, kernel, time loop, and :func:`simulate`.
+"""The numba SPH solver: lattice, kernel, time loop (:mod:`.run`), and :func:`simulate` (:mod:`.dispatch`).
 
 ``Run`` and ``simulate`` are loaded on first use, so that ``sphablate.solver.lattice`` and
 ``sphablate.solver.resources`` (numpy only) can be imported without numba.
@@ -10,8 +10,12 @@ __all__ = ["Run", "SimulationError", "simulate"]
 
 
 def __getattr__(name):
-    if name in ("Run", "simulate"):
-        from . import run
+    if name == "Run":
+        from .run import Run
 
-        return getattr(run, name)
+        return Run
+    if name == "simulate":
+        from .dispatch import simulate
+
+        return simulate
     raise AttributeError(f"module 'sphablate.solver' has no attribute {name!r}")

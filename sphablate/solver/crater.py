@@ -47,10 +47,9 @@ def column_scene(scene, fluence_J_m2):
     })
 
 
-def simulate_columns(scene, reason, progress=None, check_memory=True):
-    """The crater of ``scene`` as independent 1D columns: the axis column's Dataset with the crater variables."""
-    from .run import simulate
-
+def simulate_columns(scene, reason, simulate, progress=None, check_memory=True):
+    """The crater of ``scene`` as independent 1D columns, each run by ``simulate`` (the dispatcher,
+    :func:`sphablate.solver.simulate`): the axis column's Dataset with the crater variables."""
     laser = scene.laser
     radius = laser.spot_radius_um * 1e-6
     r = column_radii(scene)

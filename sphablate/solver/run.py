@@ -1,4 +1,5 @@
-"""Drive one scene: build the lattice and material, step through the output times, collect results."""
+"""Run one lattice: build it and the material, step through the output times, collect the results
+(:func:`run_lattice`; which lattice a scene needs is :mod:`.dispatch`'s choice)."""
 
 import functools
 import math
@@ -10,11 +11,11 @@ from pathlib import Path
 import numba
 import numpy as np
 
-from .. import __version__
+from .._version import __version__
 from ..errors import SimulationError, SphablateWarning
 from ..physics import beam, plume
 from ..physics.laser import train_intensity
-from . import crater, diagnostics, output, reduction, resources, state, sweep
+from . import diagnostics, output, reduction, resources, state, sweep
 from .lattice import ACTIVE, EJECTED, Lattice
 from .step import OK, StepConfig, advance, update_properties
 
@@ -304,73 +305,17 @@ def train_notes(ds, run):
     return notes
 
 
-def simulate(scene, progress=None, check_memory=True):
-    """Run a scene and return its results as an :class:`xarray.Dataset` (see :mod:`.output`).
+def run_lattice(scene, progress=None, check_memory=True, auto=None, notes=()):
+    """Simulate the scene's lattice (``auto``: what ``dimension: auto`` stands for, see :func:`.reduction.plan`) and
+    return ``(Dataset, Run)``: the results (:mod:`.output`) and the finished run.
 
-    With ``check_memory`` a run whose estimated memory exceeds the machine's available memory is
-    refused before any allocation (:func:`.resources.check_memory`, ResourceError).
-    Warnings (:class:`~sphablate.errors.SphablateWarning`) are issued for a scene outside the
-    range the model was validated over (before the run) and for a depth capped by the bottom of
-    the box (after it); the output's ``warnings`` attribute lists them.
+    ``notes`` are issued as warnings before the run and recorded in the output's ``warnings`` attribute, with the
+    note of a depth capped by the bottom of the box (after the run) and a train's notes (:func:`train_notes`).
     """
-    if scene.domain.dimension == "auto" and scene.laser.spatial_profile == "flat" and scene.numerics.reduce:
-        return _simulate_auto(scene, progress, check_memory)
-    return _simulate_box(scene, progress, check_memory)
-
-
-#: the relative change of the axis depth by the cold sides of a ``dimension: auto`` box above which the run says so
-SIDE_EFFECT_NOTE = 0.01
-
-
-def _simulate_auto(scene, progress, check_memory):
-    """A flat beam on a ``dimension: auto`` box: the 1D column first; it is the answer where the box's cold sides
-    cannot reach the axis (:func:`.reduction.auto_dimension`), else the 3D box, with a warning that says how much
-    its sides moved the axis depth from the column's."""
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always", SphablateWarning)
-        column = _simulate_box(scene, progress, check_memory, auto=(1, "1D column"))
-    resolved = scene.resolved()[0]
-    dimension, reason = reduction.auto_dimension(resolved,
-                                                 float(column["peak_surface_temperature"]))
-    if dimension == 1:
-        for item in caught:
-            warnings.warn(item.message, item.category, stacklevel=3)
-        column.attrs["reduction"] = "; ".join([reason, *column.attrs["reduction"].split("; ")[1:]])
-        return column
-    ds = _simulate_box(scene, progress, check_memory, auto=(3, reason))
-    box_um, column_um = float(ds["ablation_depth"]) * 1e6, float(column["ablation_depth"]) * 1e6
-    change = (box_um - column_um) / column_um if column_um > 0 else 0.0
-    if abs(change) > SIDE_EFFECT_NOTE:
-        note = (f"the cold sides of this box reach the axis ({reason}): its axis depth {box_um:.3f} um is "
-                f"{change:+.0%} from the {column_um:.3f} um of a 1D column without sides. This is the depth of "
-                "this box, not of a flat spot wider than it; for that use domain.dimension 1 or `sphablate "
-                "predict`")
-        warnings.warn(note, SphablateWarning, stacklevel=3)
-        ds.attrs["warnings"] = "\n".join(filter(None, [ds.attrs["warnings"], note]))
-    ds.attrs["column_ablation_depth_um"] = column_um
-    return ds
-
-
-def _simulate_box(scene, progress, check_memory, auto=None):
-    """:func:`simulate` of the scene's box (``auto``: what ``dimension: auto`` stands for, see
-    :func:`.reduction.plan`), or of its crater."""
-    round_spot = scene.laser.spatial_profile != "flat" and scene.domain.dimension in (3, "auto")
-    model, crater_reason = scene.numerics.crater_model, ""
-    if round_spot and model == "auto" and scene.numerics.reduce:
-        resolved = scene.resolved()[0]
-        columns_hold, crater_reason = reduction.crater_columns(resolved)
-        if columns_hold:
-            return crater.simulate_columns(scene, crater_reason, progress, check_memory)
-    elif round_spot and model == "columns":
-        return crater.simulate_columns(scene, "crater: independent 1D columns (numerics.crater_model)", progress,
-                                       check_memory)
-    elif round_spot:
-        crater_reason = f"crater: 3D ({'numerics.crater_model' if model == '3d' else 'numerics.reduce: false'})"
     start = time.perf_counter()
-    notes = scene.scope_warnings() + ([crater.in_box_note(scene.resolved()[0])] if round_spot else [])
     notes = [note for note in notes if note]
     for note in notes:
-        warnings.warn(note, SphablateWarning, stacklevel=2)
+        warnings.warn(note, SphablateWarning, stacklevel=3)
     run = Run(scene, check_memory, auto)
     end = scene.end_time_s
     probes = np.asarray(scene.output.probe_depths_um, dtype=float) * 1e-6
@@ -399,7 +344,7 @@ def _simulate_box(scene, progress, check_memory, auto=None):
                 f"deep, {scene.domain.boundary_layers} sink layers): the depth "
                 f"{float(run.column_depths()[0].mean()) * 1e6:.3f} um is a lower bound set by the box, not the "
                 "model's answer; make domain.size_um deeper")
-        warnings.warn(note, SphablateWarning, stacklevel=2)
+        warnings.warn(note, SphablateWarning, stacklevel=3)
         notes.append(note)
     provenance = {"sphablate_version": __version__, "git_commit": _git_commit(), "wall_time_s": wall,
                   "compile_time_s": run.compile_time_s, "threads": run.threads, "warnings": "\n".join(notes)}
@@ -407,8 +352,4 @@ def _simulate_box(scene, progress, check_memory, auto=None):
     if marks:
         ds = ds.assign(output.train_variables(ds, scene))
         ds.attrs["warnings"] = "\n".join(filter(None, [ds.attrs["warnings"], *train_notes(ds, run)]))
-    if round_spot:
-        ds = ds.assign(crater.box_crater_variables(run))
-        ds.attrs["crater_model"] = "3D"
-        ds.attrs["reduction"] = "; ".join(filter(None, [ds.attrs["reduction"], crater_reason]))
-    return ds
+    return ds, run

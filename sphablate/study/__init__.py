@@ -1,5 +1,6 @@
 """The validation study, one module per sub-study.
 
+- :mod:`.config` -- the study config read, merged and completed with the schema's defaults (``load_config``);
 - :mod:`.plan` -- from a study config and dataset cards to runs: names, the scene chain, the run
   registry, the main study's plan (``snakemake``);
 - :mod:`.collect` -- the depth cube ``depths.nc`` and ``metrics.csv``;
@@ -15,6 +16,7 @@ error metrics) lives in :mod:`sphablate.analysis`. The names below are the packa
 
 from .ablation import ablation_fluences, make_ablation_plan
 from .collect import collect_depths, depth_cube, read_runs, study_metrics
+from .config import load_config
 from .plan import (
                    EVOLUTION,
                    FLUENCE_DECIMALS,
@@ -47,7 +49,7 @@ from .stability import make_stability_plan
 __all__ = [
     "EVOLUTION", "EXTRA_STEPS", "FLUENCE_DECIMALS", "JOB_WRAPPER_MB", "PARTICLES_PER_THREAD", "Plan", "Run",
     "RunSet", "StudyError", "ablation_fluences", "collect_depths", "condition_id", "dataset_scene", "depth_cube",
-    "fluence_grid", "fluence_tag", "make_ablation_plan", "make_plan", "make_speed_accuracy_plan",
+    "fluence_grid", "fluence_tag", "load_config", "make_ablation_plan", "make_plan", "make_speed_accuracy_plan",
     "make_stability_plan", "parse_fluence_tag", "read_runs", "run_mem_mb", "run_particles", "run_runtime_min",
     "run_steps", "run_threads", "simulated_fluence", "simulated_particles", "speed_accuracy_variant", "study_metrics",
 ]

@@ -168,7 +168,7 @@ def make_ablation_plan(config: dict, plan: Plan | None = None, basedir: str | Pa
             raise StudyError(f"ablation.sensitivity.{group}: variants not in ablation.variants: "
                              f"{', '.join(missing)}")
     n_points = section.get("fluence_points", config["fluence_points"])
-    include_measured = config.get("include_measured_fluences", True)
+    include_measured = config["include_measured_fluences"]
 
     runs = RunSet(plan.runs)
     material_cache: dict = {}

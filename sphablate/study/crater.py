@@ -18,19 +18,16 @@ import numpy as np
 from sphablate.datasets import load_cards
 from sphablate.schema import merge
 
-from .plan import Plan, RunSet, StudyError, _selected_ids, dataset_scene, fluence_grid, make_plan
+from .plan import Plan, RunSet, _selected_ids, dataset_scene, fluence_grid, make_plan
 
 __all__ = ["CRATER_VARIANT", "collect_craters", "make_crater_plan"]
 
 CRATER_VARIANT = "crater"
-DEFAULTS = {"spot_radius_um": 15.0, "fluence_convention": "peak", "fluences_per_dataset": 4, "datasets": "all",
-            "radii": 31}
-
-
 def make_crater_plan(config: dict, plan: Plan | None = None, basedir: str | Path = ".") -> Plan | None:
     """Expand the ``crater:`` section into a :class:`Plan` (None without the section).
 
-    Settings (defaults in :data:`DEFAULTS`): ``spot_radius_um`` and ``fluence_convention`` of the
+    Settings (defaults in the config schema; the config completed by :func:`sphablate.study.config.load_config`):
+    ``spot_radius_um`` and ``fluence_convention`` of the
     assumed Gaussian spot, ``fluences_per_dataset`` evenly over each card's range, ``datasets``
     (``all`` or ids), ``radii`` (points of the common radius grid, 0 ... 1.5 w, of ``craters.nc``).
     Entries hold ``dataset``, ``fluence`` and ``run``.
@@ -38,10 +35,7 @@ def make_crater_plan(config: dict, plan: Plan | None = None, basedir: str | Path
     section = config.get("crater")
     if not section:
         return None
-    settings = {**DEFAULTS, **section}
-    unknown = sorted(set(section) - set(DEFAULTS))
-    if unknown:
-        raise StudyError(f"crater: unknown keys {', '.join(unknown)} (allowed: {', '.join(DEFAULTS)})")
+    settings = section
     plan = plan or make_plan(config, basedir)
     # chosen among every card of datasets_dir (as the ablation study does), so a study that selects
     # fewer datasets can still run the crater section it inherits

@@ -50,7 +50,7 @@ from sphablate.schema import InputError, merge, undot
 
 __all__ = [
     "EVOLUTION", "FLUENCE_DECIMALS", "PREDICTION", "READING", "Batch", "Plan", "Run", "RunSet", "StudyError",
-    "batches", "check_config", "condition_id", "dataset_scene", "model_names",
+    "batches", "condition_id", "dataset_scene", "model_names",
     "fluence_grid", "fluence_tag", "make_plan", "parse_fluence_tag", "simulated_fluence",
 ]
 
@@ -364,31 +364,6 @@ class RunSet:
         return self._keep(run)
 
 
-def check_config(config: dict, schema_path: str | Path) -> None:
-    """Check a study config against its JSON Schema, naming each bad key by its dotted path.
-
-    Snakemake's ``validate`` (which the workflow still calls, to fill the schema's defaults) reports the first error
-    as a schema excerpt; this reports every one as ``config <key path> = <value>: <what is wrong>``.
-
-    Raises
-    ------
-    StudyError
-        One line per schema violation.
-    """
-    import jsonschema
-    import yaml
-
-    schema = yaml.safe_load(Path(schema_path).read_text(encoding="utf-8"))
-    validator = jsonschema.validators.validator_for(schema)(schema)
-    problems = []
-    for error in sorted(validator.iter_errors(config), key=lambda e: [str(p) for p in e.absolute_path]):
-        path = "".join(f"[{p}]" if isinstance(p, int) else f".{p}" for p in error.absolute_path).lstrip(".")
-        where = f"config {path} = {json.dumps(error.instance, default=str)}" if path else "config"
-        problems.append(f"{where}: {error.message}")
-    if problems:
-        raise StudyError("\n".join(problems))
-
-
 def validated_scene(scene: dict, what: str) -> tuple[dict, int | str]:
     """(resolved scene, domain dimension) of a partial scene; StudyError naming ``what`` if invalid."""
     try:
@@ -518,7 +493,7 @@ def make_plan(config: dict, basedir: str | Path = ".") -> Plan:
     if unknown:
         raise StudyError(f"datasets.options: no card for {', '.join(unknown)}")
     n_default = config["fluence_points"]
-    include_measured = config.get("include_measured_fluences", True)
+    include_measured = config["include_measured_fluences"]
 
     runs = RunSet()
     entries, pairs, used_variants = [], [], []

@@ -347,10 +347,6 @@ def sample_scene(plan: UncertaintyPlan, condition: str, sample: int, fluence: fl
 
 
 #: defaults of the section's settings
-DEFAULTS = {"band_samples": 128, "sobol_base_samples": 16, "seed": 20240601,
-            "runs_per_job": 200, "fluence_bands": 2, "conf_level": 0.95, "datasets": "all"}
-
-
 def make_uncertainty_plan(config: dict, plan: Plan | None = None, basedir: str | Path = ".") -> UncertaintyPlan | None:
     """The runs of the ``uncertainty:`` section (None without it).
 
@@ -366,11 +362,7 @@ def make_uncertainty_plan(config: dict, plan: Plan | None = None, basedir: str |
     if not section:
         return None
     plan = plan or make_plan(config, basedir)
-    unknown = set(section) - {*DEFAULTS, "inputs", "fluence_points", "extra_fluences", "claims"}
-    if unknown:
-        raise StudyError(f"uncertainty: unknown setting(s) {', '.join(sorted(unknown))} (settings: "
-                         f"{', '.join([*DEFAULTS, 'inputs', 'fluence_points', 'extra_fluences', 'claims'])})")
-    s = {**DEFAULTS, **section}
+    s = section  # completed with the schema's defaults (sphablate.study.config)
     inputs = parse_inputs(section.get("inputs"))
     n = len(inputs)
     try:
@@ -385,7 +377,7 @@ def make_uncertainty_plan(config: dict, plan: Plan | None = None, basedir: str |
                         plan.cards)
     extra = section.get("extra_fluences") or {}
     n_points = int(section.get("fluence_points", config["fluence_points"]))
-    include_measured = config.get("include_measured_fluences", True)
+    include_measured = config["include_measured_fluences"]
     conditions: dict = {}
     runs = RunSet(plan.runs)
     full = undot(config["variants"]["full"] or {})

@@ -4,11 +4,10 @@ import functools
 import json
 import os
 
-from snakemake.utils import validate
-
 from sphablate import _cache
 from sphablate.io import write_netcdf_atomic
 from sphablate.study import ablation as _ablation
+from sphablate.study import config as _config
 from sphablate.study import crater as _crater
 from sphablate.study import plan as _plan
 from sphablate.study import resources as _resources
@@ -16,9 +15,9 @@ from sphablate.study import speed_accuracy as _speed_accuracy
 from sphablate.study import stability as _stability
 from sphablate.study import uncertainty as _uncertainty
 
-# every schema violation named by its key path first; then Snakemake's validate fills the schema's defaults
-_plan.check_config(config, os.path.join(workflow.basedir, "workflow", "schemas", "config.schema.yaml"))
-validate(config, schema="../schemas/config.schema.yaml")
+# every schema violation named by its key path, then the schema's defaults filled in (sphablate.study.config: the
+# one owner of the config's defaults, which the scripts and tests load the same way)
+_config.complete_config(config, workflow.basedir)
 
 # The study expanded into runs (sphablate.study.make_plan reads the dataset cards and points).
 PLAN = _plan.make_plan(config)
@@ -37,21 +36,21 @@ UNCERTAINTY = _uncertainty.make_uncertainty_plan(config, PLAN)
 UNCERTAINTY_JOB_BY_NAME = {job.name: job for job in UNCERTAINTY.jobs} if UNCERTAINTY else {}
 # The simulate jobs: every run of every plan once, the main study's first (workflow/rules/simulate.smk).
 BATCHES = _plan.batches(
-    [PLAN, ABLATION, UNCERTAINTY, SPEED_ACCURACY, STABILITY, CRATER], int(config.get("run_batches", 2))
+    [PLAN, ABLATION, UNCERTAINTY, SPEED_ACCURACY, STABILITY, CRATER], config["run_batches"]
 )
 STUDY = PLAN.study
 RESULTS = f"results/{STUDY}"
 REPORTS = f"reports/{STUDY}"
 # One numba cache for every job, so compilation is paid once; relative to the working
 # directory, which local and cluster jobs share (no absolute path: the clone may move).
-NUMBA_CACHE = config.get("numba_cache_dir", ".numba_cache")
+NUMBA_CACHE = config["numba_cache_dir"]
 # the digest that keys the compiled kernels, for workflow/scripts/numba_warmup.sh: set here (every
 # job, local or on a cluster node, parses this file and inherits it), not read from the user; an
 # environment variable, not a param, so a source edit does not re-run finished results
 os.environ.update(SPHABLATE_SOURCE_DIGEST=_cache.source_digest())
-_THREADS = {"1d": 1, "2d": 2, "3d": 2, **(config.get("threads") or {})}
+_THREADS = {"1d": 1, "2d": 2, "3d": 2, **config["threads"]}
 THREADS = {int(key[0]): value for key, value in _THREADS.items()}
-PARTICLES_PER_THREAD = int(config.get("particles_per_thread", _resources.PARTICLES_PER_THREAD))
+PARTICLES_PER_THREAD = config["particles_per_thread"]
 
 
 OPTICS_FIGURES = {

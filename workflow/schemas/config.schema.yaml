@@ -284,6 +284,7 @@ properties:
         description: "fluences evenly over each card's range"
       datasets:
         description: "'all' or a list of dataset ids"
+        default: all
         oneOf:
           - const: all
           - type: array
@@ -299,10 +300,11 @@ properties:
     additionalProperties: false
     required: [inputs]
     properties:
-      band_samples: {type: integer, minimum: 2, description: "scrambled Sobol' points of the band (a power of 2)"}
-      sobol_base_samples: {type: integer, minimum: 2, description: "Saltelli N: N (D + 2) runs (a power of 2)"}
-      seed: {type: integer}
+      band_samples: {type: integer, minimum: 2, default: 128, description: "scrambled Sobol' points of the band (a power of 2)"}
+      sobol_base_samples: {type: integer, minimum: 2, default: 16, description: "Saltelli N: N (D + 2) runs (a power of 2)"}
+      seed: {type: integer, default: 20240601}
       datasets:
+        default: all
         oneOf:
           - {type: string, enum: [all]}
           - {type: array, items: {type: string}, minItems: 1}
@@ -310,9 +312,9 @@ properties:
       extra_fluences:
         type: object
         additionalProperties: {type: array, items: {type: number, exclusiveMinimum: 0}}
-      fluence_bands: {type: integer, minimum: 1}
-      runs_per_job: {type: integer, minimum: 1}
-      conf_level: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+      fluence_bands: {type: integer, minimum: 1, default: 2}
+      runs_per_job: {type: integer, minimum: 1, default: 200}
+      conf_level: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.95}
       claims: {type: object}
       inputs:
         type: object
