@@ -264,6 +264,66 @@ def _cmd_data_import_wpd(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+# --------------------------------------------------------------------------
+# study: what the workflow's studies are
+# --------------------------------------------------------------------------
+
+
+def _cmd_study_summary(args: argparse.Namespace) -> int:
+    import json
+
+    try:
+        from sphablate.study.config import load_config
+        from sphablate.study.summary import TARGETS, count_jobs, format_summary, summarise
+    except ImportError as exc:
+        raise InputError(f"sphablate study needs the study extras ({exc.name} is not installed): "
+                         "python -m pip install -e \".[study]\"") from None
+
+    root = Path(args.directory)
+    config = load_config(*args.configfile, root=root)
+    summary = summarise(config, root)
+    jobs = {}
+    if not args.no_jobs:
+        for name in summary["plans"]:
+            target = TARGETS[name]
+            print(f"sphablate: counting the jobs of `snakemake -n --forceall {target}` ...", file=sys.stderr,
+                  flush=True)
+            jobs[target] = count_jobs(target, args.configfile, root)
+    if args.json:
+        print(json.dumps({**summary, "jobs": jobs}, indent=2))
+    else:
+        print(format_summary(summary, jobs))
+    return EXIT_OK
+
+
+def _add_study_commands(commands) -> None:
+    """The ``study`` subcommand group: ``study summary``."""
+    study = commands.add_parser(
+        "study", help="what the workflow's studies are (runs, batches, jobs)",
+        description="The validation study of the workflow (Snakefile, config/).",
+        formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = study.add_subparsers(dest="study_command", required=True, metavar="STUDY_COMMAND")
+    summary = sub.add_parser(
+        "summary", help="count the runs, simulate batches and jobs of every target without simulating",
+        description="Expand the study config (config/config.yaml with the --configfile overlays merged over it, as "
+                    "snakemake merges them) into its plans and print, per target, its runs (by kind), the simulate "
+                    "batches that hold them, the uncertainty design and, from a Snakemake dry run of each target "
+                    "(--forceall: as from empty results; nothing is run), its jobs.",
+        epilog="examples:\n"
+               "  sphablate study summary                      # the paper study\n"
+               "  sphablate study summary --configfile config/quick.yaml --no-jobs\n"
+               "  sphablate study summary --json > summary.json",
+        formatter_class=argparse.RawDescriptionHelpFormatter)
+    summary.add_argument("--configfile", action="append", default=[], metavar="FILE",
+                         help="a config overlay merged over config/config.yaml (repeatable, as snakemake's)")
+    summary.add_argument("--directory", default=".", metavar="DIR",
+                         help="the workflow's directory, holding Snakefile and config/ (default: .)")
+    summary.add_argument("--no-jobs", action="store_true",
+                         help="skip the Snakemake dry runs (about 20 s per target for the paper study)")
+    summary.add_argument("--json", action="store_true", help="print one JSON object instead of text")
+    summary.set_defaults(func=_cmd_study_summary)
+
+
 def _add_data_commands(commands) -> None:
     """The ``data`` subcommand group: ``data check`` and ``data import-wpd``."""
     from sphablate.datasets import DEFAULT_DIR, DEPTH_UNITS, FLUENCE_UNITS
@@ -399,6 +459,7 @@ def build_parser() -> argparse.ArgumentParser:
                       help="also write the finest run with the refinement as a NetCDF file")
     pred.set_defaults(func=_cmd_predict)
     _add_data_commands(commands)
+    _add_study_commands(commands)
     return parser
 
 

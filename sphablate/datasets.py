@@ -56,7 +56,7 @@ if TYPE_CHECKING:  # pandas loads on first use: the command line starts without 
     import pandas as pd
 
 from .io import write_text_atomic
-from .schema import InputError
+from .schema import REQUIRED, Bool, Choice, InputError, Mapping, Number, NumberList, Param, Text, check_fields, defaults
 
 __all__ = [
     "DEFAULT_DIR", "FORMAT", "POINTS_COLUMNS", "POINTS_STATUSES", "Card", "DatasetError",
@@ -99,24 +99,51 @@ def _repeated_message(where: str, repeated: list[float]) -> str:
 AWAITING, DIGITISED, SYNTHETIC = "awaiting digitisation", "digitised", "synthetic"
 POINTS_STATUSES = (AWAITING, DIGITISED, SYNTHETIC)
 PULSE_MODES = ("single", "multi")
-_ID = re.compile(r"^[a-z0-9][a-z0-9_]*$")
 
 #: unit name -> factor to the card's canonical unit (J/cm2 for fluence, um for depth)
 FLUENCE_UNITS = {"J/cm2": 1.0, "mJ/cm2": 1e-3, "J/m2": 1e-4, "kJ/m2": 1e-1}
 DEPTH_UNITS = {"um": 1.0, "nm": 1e-3, "mm": 1e3, "m": 1e6}
 
-_REQUIRED = {
-    "format": str, "id": str, "title": str, "citation": str, "source_figure": str,
-    "wavelength_nm": (int, float), "pulse_duration_ns": (int, float), "pulse_mode": str,
-    "fluence_range_J_cm2": list, "target": str, "surface": str, "depth_measurement": str,
-    "points_file": str, "points": str,
-}
-_OPTIONAL = {
-    "doi": (str, type(None)), "doi_note": (str, type(None)), "laser": (str, type(None)),
-    "pulse_duration_note": (str, type(None)), "notes": (str, type(None)),
-    "solid_reflectivity": (int, float, type(None)), "figure_units": dict,
-    "accept_depth_um": list, "synthetic": bool, "beam": (dict, type(None)), "beam_note": (str, type(None)),
-    "surface_roughness_um": (int, float, type(None)),
+_ID_PATTERN = r"[a-z0-9][a-z0-9_]*"
+_NULLABLE_TEXT = Text(nullable=True)
+
+#: every key of a card: its default (REQUIRED: none), a one-line doc and its value type (checks across keys, and what
+#: a schema cannot say, in :func:`_card_errors`)
+CARD_SPEC = {
+    "format": Param(REQUIRED, "the card format", Choice(FORMAT)),
+    "id": Param(REQUIRED, "dataset id, the card's file stem", Text(pattern=_ID_PATTERN,
+                                                                  what="lower case letters, digits and _")),
+    "title": Param(REQUIRED, "one-line title", Text()),
+    "citation": Param(REQUIRED, "the full citation of the measurements", Text()),
+    "doi": Param(None, "the source's DOI; null with doi_note saying why (never invent a DOI)", _NULLABLE_TEXT),
+    "doi_note": Param(None, "why doi is null", _NULLABLE_TEXT),
+    "source_figure": Param(REQUIRED, "the figure (and symbols) the points are read from", Text()),
+    "laser": Param(None, "the laser as the source names it", _NULLABLE_TEXT),
+    "wavelength_nm": Param(REQUIRED, "laser wavelength", Number(200, 2000, unit="nm")),
+    "pulse_duration_ns": Param(REQUIRED, "pulse duration used in the simulation",
+                               Number(0, low_open=True, unit="ns")),
+    "pulse_duration_note": Param(None, "how the source states the pulse duration", _NULLABLE_TEXT),
+    "pulse_mode": Param(REQUIRED, "single pulse or a multi-pulse average", Choice(*PULSE_MODES)),
+    "fluence_range_J_cm2": Param(REQUIRED, "[lowest, highest] fluence of the source figure",
+                                 NumberList(Number(0, low_open=True, unit="J/cm2"), min_length=2, max_length=2)),
+    "target": Param(REQUIRED, "the target material and its preparation", Text()),
+    "surface": Param(REQUIRED, "the target's surface as the source describes it", Text()),
+    "surface_roughness_um": Param(None, "the target's Ra as the source states it (metadata)",
+                                  Number(0, unit="um", nullable=True)),
+    "depth_measurement": Param(REQUIRED, "how the depths were measured", Text()),
+    "solid_reflectivity": Param(None, "override of the material's solid reflectivity R; null: the material's",
+                                Number(0, 1, high_open=True, nullable=True)),
+    "beam": Param(None, "the experiment's spot and pulse train as scene laser keys (spatial_profile, spot_radius_um, "
+                        "fluence_convention, pulses, repetition_rate_kHz); null: not stated", Mapping(nullable=True)),
+    "beam_note": Param(None, "where the beam comes from", _NULLABLE_TEXT),
+    "figure_units": Param({}, "axis units of the source figure: {fluence: J/cm2 | mJ/cm2 | J/m2 | kJ/m2, "
+                              "depth: um | nm | mm | m}", Mapping()),
+    "accept_depth_um": Param([0.0, 20.0], "sanity bounds [low, high] for imported depths (not data: a guard against "
+                                          "unit slips)", NumberList(Number(0, unit="um"), min_length=2, max_length=2)),
+    "points_file": Param(REQUIRED, "the points CSV, relative to the card", Text()),
+    "points": Param(REQUIRED, "where the points stand", Choice(*POINTS_STATUSES)),
+    "synthetic": Param(False, "true for made-up test data (never in data/experimental/)", Bool()),
+    "notes": Param(None, "anything else a reader should know", _NULLABLE_TEXT),
 }
 #: the laser keys of the scene a card's ``beam`` may set (what the experiment's spot and pulse train were)
 BEAM_KEYS = ("spatial_profile", "spot_radius_um", "fluence_convention", "pulses", "repetition_rate_kHz")
@@ -137,7 +164,7 @@ class Card:
     path : Path
         The card file.
     data : dict
-        The card's fields as read (validated).
+        The card's fields, validated and completed with the defaults of :data:`CARD_SPEC`.
     """
 
     id: str
@@ -163,13 +190,13 @@ class Card:
     @property
     def solid_reflectivity(self) -> float | None:
         """Solid reflectivity override, or None for the material's own value."""
-        value = self.data.get("solid_reflectivity")
+        value = self.data["solid_reflectivity"]
         return None if value is None else float(value)
 
     @property
     def beam(self) -> dict:
         """The experiment's spot and pulse train as scene ``laser`` keys (:data:`BEAM_KEYS`); {} if not stated."""
-        return {k: v for k, v in (self.data.get("beam") or {}).items() if v is not None}
+        return {k: v for k, v in (self.data["beam"] or {}).items() if v is not None}
 
     @property
     def points_path(self) -> Path:
@@ -193,13 +220,13 @@ class Card:
     def figure_units(self) -> dict:
         """Axis units of the source figure: ``{"fluence": ..., "depth": ...}``."""
         units = {"fluence": "J/cm2", "depth": "um"}
-        units.update(self.data.get("figure_units") or {})
+        units.update(self.data["figure_units"])
         return units
 
     @property
     def accept_depth_um(self) -> tuple[float, float]:
         """Sanity bounds [um] for imported depths (not data: a guard against unit slips)."""
-        lo, hi = self.data.get("accept_depth_um") or (0.0, 20.0)
+        lo, hi = self.data["accept_depth_um"]
         return float(lo), float(hi)
 
     def points(self) -> pd.DataFrame:
@@ -216,10 +243,6 @@ class Card:
 # --------------------------------------------------------------------------
 
 
-def _number(value) -> bool:
-    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
-
-
 def _beam_errors(beam: dict, path: Path) -> list[str]:
     """Problems of a card's ``beam``: keys outside :data:`BEAM_KEYS`, or values the scene refuses."""
     from sphablate.scene import Scene, SceneError
@@ -234,69 +257,39 @@ def _beam_errors(beam: dict, path: Path) -> list[str]:
     return []
 
 
-def _card_errors(doc: Any, path: Path) -> list[str]:
-    """Every problem of a parsed card (empty when valid)."""
+def _card_errors(doc: Any, path: Path) -> tuple[dict, list[str]]:
+    """(the card completed with its defaults, every problem of it): each key by :data:`CARD_SPEC`, then what a schema
+    cannot say (the id is the file stem, a synthetic card says so, a null DOI has its note, ranges are ordered, the
+    beam is a valid scene, the figure's units are known)."""
     if not isinstance(doc, dict):
-        return [f"{path}: a card must be a YAML mapping"]
-    errors = []
-    for key, kind in _REQUIRED.items():
-        if key not in doc:
-            errors.append(f"{path}: missing key {key!r}")
-        elif not isinstance(doc[key], kind) or isinstance(doc[key], bool):
-            errors.append(f"{path}: {key} = {doc[key]!r} has the wrong type")
-    for key, kind in _OPTIONAL.items():
-        if key in doc and not isinstance(doc[key], kind):
-            errors.append(f"{path}: {key} = {doc[key]!r} has the wrong type")
-    unknown = sorted(set(doc) - set(_REQUIRED) - set(_OPTIONAL))
-    if unknown:
-        errors.append(f"{path}: unknown keys {', '.join(unknown)} (allowed: "
-                      f"{', '.join(list(_REQUIRED) + list(_OPTIONAL))})")
+        return {}, [f"{path}: a card must be a YAML mapping"]
+    data, problems = check_fields(CARD_SPEC, {**defaults(CARD_SPEC), **doc})
+    errors = [f"{path}: {problem}" for problem in problems]
     if errors:
-        return errors
-    if doc["format"] != FORMAT:
-        errors.append(f"{path}: format = {doc['format']!r}, expected {FORMAT!r}")
-    if not _ID.match(doc["id"]):
-        errors.append(f"{path}: id = {doc['id']!r}: use lower case letters, digits and _")
-    elif doc["id"] != path.stem:
-        errors.append(f"{path}: id = {doc['id']!r} must equal the file name stem {path.stem!r}")
-    if not 200 <= doc["wavelength_nm"] <= 2000:
-        errors.append(f"{path}: wavelength_nm = {doc['wavelength_nm']} must be within 200-2000")
-    if not doc["pulse_duration_ns"] > 0:
-        errors.append(f"{path}: pulse_duration_ns must be > 0")
-    if doc["pulse_mode"] not in PULSE_MODES:
-        errors.append(f"{path}: pulse_mode = {doc['pulse_mode']!r}: one of {', '.join(PULSE_MODES)}")
-    rng = doc["fluence_range_J_cm2"]
-    if len(rng) != 2 or not all(_number(v) for v in rng) or not 0 < rng[0] <= rng[1]:
-        errors.append(f"{path}: fluence_range_J_cm2 = {rng!r}: [low, high] with 0 < low <= high")
-    if doc["points"] not in POINTS_STATUSES:
-        errors.append(f"{path}: points = {doc['points']!r}: one of "
-                      + ", ".join(repr(s) for s in POINTS_STATUSES))
-    if doc["points"] == SYNTHETIC and not doc.get("synthetic"):
+        return data, errors
+    if data["id"] != path.stem:
+        errors.append(f"{path}: id = {data['id']!r} must equal the file name stem {path.stem!r}")
+    low, high = data["fluence_range_J_cm2"]
+    if not low <= high:
+        errors.append(f"{path}: fluence_range_J_cm2 = {[low, high]}: [low, high] with low <= high")
+    if data["points"] == SYNTHETIC and not data["synthetic"]:
         errors.append(f"{path}: points = 'synthetic' needs 'synthetic: true' on the card")
-    if doc.get("synthetic") and doc["points"] != SYNTHETIC:
+    if data["synthetic"] and data["points"] != SYNTHETIC:
         errors.append(f"{path}: a synthetic card must say points: synthetic")
-    if doc.get("doi") is None and not doc.get("doi_note"):
+    if data["doi"] is None and not data["doi_note"]:
         errors.append(f"{path}: doi is null: add doi_note saying why (never invent a DOI)")
-    R = doc.get("solid_reflectivity")
-    if R is not None and not 0 <= R < 1:
-        errors.append(f"{path}: solid_reflectivity = {R} must be in [0, 1)")
-    Ra = doc.get("surface_roughness_um")
-    if Ra is not None and not Ra >= 0:
-        errors.append(f"{path}: surface_roughness_um = {Ra} must be >= 0 (the target's Ra in um) or null")
-    errors += _beam_errors(doc.get("beam") or {}, path)
-    units = doc.get("figure_units") or {}
+    errors += _beam_errors(data["beam"] or {}, path)
+    units = data["figure_units"]
     if set(units) - {"fluence", "depth"}:
         errors.append(f"{path}: figure_units takes the keys fluence and depth")
     if units.get("fluence", "J/cm2") not in FLUENCE_UNITS:
-        errors.append(f"{path}: figure_units.fluence = {units['fluence']!r}: one of "
-                      + ", ".join(FLUENCE_UNITS))
+        errors.append(f"{path}: figure_units.fluence = {units['fluence']!r}: one of " + ", ".join(FLUENCE_UNITS))
     if units.get("depth", "um") not in DEPTH_UNITS:
-        errors.append(f"{path}: figure_units.depth = {units['depth']!r}: one of "
-                      + ", ".join(DEPTH_UNITS))
-    acc = doc.get("accept_depth_um")
-    if acc is not None and (len(acc) != 2 or not all(_number(v) for v in acc) or not 0 <= acc[0] < acc[1]):
-        errors.append(f"{path}: accept_depth_um = {acc!r}: [low, high] with 0 <= low < high")
-    return errors
+        errors.append(f"{path}: figure_units.depth = {units['depth']!r}: one of " + ", ".join(DEPTH_UNITS))
+    low, high = data["accept_depth_um"]
+    if not low < high:
+        errors.append(f"{path}: accept_depth_um = {[low, high]}: [low, high] with low < high")
+    return data, errors
 
 
 def load_card(path: str | Path) -> Card:
@@ -314,10 +307,10 @@ def load_card(path: str | Path) -> Card:
         raise DatasetError(f"{path}: no such card") from None
     except yaml.YAMLError as exc:
         raise DatasetError(f"{path}: not valid YAML: " + " ".join(str(exc).split())) from None
-    errors = _card_errors(doc, path)
+    data, errors = _card_errors(doc, path)
     if errors:
         raise DatasetError(errors)
-    return Card(doc["id"], path, doc)
+    return Card(data["id"], path, data)
 
 
 def card_paths(directory: str | Path = DEFAULT_DIR) -> list[Path]:

@@ -29,7 +29,8 @@ from typing import Any
 import yaml
 
 __all__ = [
-    "Bool", "Choice", "InputError", "Invalid", "Mapping", "Number", "NumberList", "NumberOrAuto", "Param", "Text",
+    "REQUIRED", "Bool", "Choice", "InputError", "Invalid", "Mapping", "Number", "NumberList", "NumberOrAuto", "Param",
+    "Text",
     "check_fields", "defaults", "fmt", "has", "json_schema", "load_yaml", "lookup", "merge", "undot",
 ]
 
@@ -181,18 +182,22 @@ class NumberOrAuto(Number):
 
 
 class NumberList:
-    """A list of numbers, each satisfying ``element``."""
+    """A list of numbers, each satisfying ``element``, with ``min_length`` to ``max_length`` entries."""
 
-    def __init__(self, element: Number, *, min_length: int = 0):
-        self.element, self.min_length = element, min_length
+    def __init__(self, element: Number, *, min_length: int = 0, max_length: int | None = None):
+        self.element, self.min_length, self.max_length = element, min_length, max_length
 
     @property
     def allowed(self) -> str:
-        size = "a non-empty list" if self.min_length else "a list"
-        return f"{size} of numbers {self.element.range_text}".strip()
+        if self.max_length is not None and self.max_length == self.min_length:
+            size = f"a list of {self.min_length} numbers"
+        else:
+            size = "a non-empty list of numbers" if self.min_length else "a list of numbers"
+        return f"{size} {self.element.range_text}".strip()
 
     def parse(self, value):
-        if not isinstance(value, list) or len(value) < self.min_length \
+        too_long = self.max_length is not None and isinstance(value, list) and len(value) > self.max_length
+        if not isinstance(value, list) or len(value) < self.min_length or too_long \
                 or not all(is_number(v) and math.isfinite(v) for v in value):
             raise Invalid(f"must be {self.allowed}")
         if not all(self.element.in_range(v) for v in value):
@@ -200,7 +205,8 @@ class NumberList:
         return [float(v) for v in value]
 
     def json(self) -> dict:
-        return {"type": "array", "items": self.element.json(), "minItems": self.min_length}
+        schema = {"type": "array", "items": self.element.json(), "minItems": self.min_length}
+        return schema if self.max_length is None else {**schema, "maxItems": self.max_length}
 
 
 class Choice:
@@ -237,36 +243,63 @@ class Bool:
 
 
 class Text:
-    """A non-empty string."""
+    """A non-empty string; with ``pattern`` one that matches it (``what`` says what the pattern allows)."""
 
-    allowed = "a non-empty string"
+    def __init__(self, *, nullable: bool = False, pattern: str | None = None, what: str = ""):
+        self.nullable, self.pattern, self.what = nullable, pattern, what
+
+    @property
+    def allowed(self) -> str:
+        text = f"a string of {self.what}" if self.what else "a non-empty string"
+        return f"null or {text}" if self.nullable else text
 
     def parse(self, value):
-        if not isinstance(value, str) or not value.strip():
+        if value is None and self.nullable:
+            return None
+        if not isinstance(value, str) or not value.strip() or (self.pattern and not re.fullmatch(self.pattern, value)):
             raise Invalid(f"must be {self.allowed}")
         return value
 
     def json(self) -> dict:
-        return {"type": "string", "minLength": 1, "pattern": r"\S"}
+        text = {"type": "string", "minLength": 1, "pattern": f"^(?:{self.pattern})$" if self.pattern else r"\S"}
+        return {"anyOf": [text, {"type": "null"}]} if self.nullable else text
 
 
 class Mapping:
     """A mapping with string keys (its values are checked by whoever uses them)."""
 
-    allowed = "a mapping of names to values"
+    def __init__(self, *, nullable: bool = False):
+        self.nullable = nullable
+
+    @property
+    def allowed(self) -> str:
+        return "null or a mapping of names to values" if self.nullable else "a mapping of names to values"
 
     def parse(self, value):
+        if value is None and self.nullable:
+            return None
         if not isinstance(value, dict) or not all(isinstance(k, str) for k in value):
             raise Invalid(f"must be {self.allowed}")
         return copy.deepcopy(value)
 
     def json(self) -> dict:
-        return {"type": "object"}
+        return {"type": ["object", "null"]} if self.nullable else {"type": "object"}
+
+
+class _Required:
+    """The default of a key that must be given (:data:`REQUIRED`)."""
+
+    def __repr__(self) -> str:
+        return "REQUIRED"
+
+
+#: the ``default`` of a :class:`Param` that has none: the key must be given
+REQUIRED = _Required()
 
 
 @dataclass(frozen=True)
 class Param:
-    """One key of a spec: its default, a one-line doc and its value type."""
+    """One key of a spec: its default (:data:`REQUIRED` for none), a one-line doc and its value type."""
 
     default: Any
     doc: str
@@ -280,8 +313,8 @@ class Param:
 
 def defaults(spec: dict) -> dict:
     """The nested mapping of every key's default."""
-    return {key: defaults(item) if isinstance(item, dict) else copy.deepcopy(item.default)
-            for key, item in spec.items()}
+    return {key: defaults(item) if isinstance(item, dict) else
+            (item.default if item.default is REQUIRED else copy.deepcopy(item.default)) for key, item in spec.items()}
 
 
 def merge(base: dict, updates: dict) -> dict:
@@ -359,6 +392,9 @@ def check_fields(spec: dict, raw: dict, prefix: str = "") -> tuple[dict, list[st
             else:
                 errors.append(error(dotted, value, f"must be a mapping of {key} settings"))
             continue
+        if value is REQUIRED:
+            errors.append(f"{dotted}: missing (required: {item.check.allowed})")
+            continue
         try:
             data[key] = item.check.parse(value)
         except Invalid as exc:
@@ -369,14 +405,19 @@ def check_fields(spec: dict, raw: dict, prefix: str = "") -> tuple[dict, list[st
 def json_schema(spec: dict, title: str | None = None) -> dict:
     """The spec as a JSON Schema (draft 2020-12): every key optional (the defaults fill it), none unknown, each
     with its ``default`` and ``description``."""
-    properties = {}
+    properties, required = {}, []
     for key, item in spec.items():
         if isinstance(item, dict):
             properties[key] = json_schema(item)
+        elif item.default is REQUIRED:
+            required.append(key)
+            properties[key] = {**item.check.json(), "description": f"{item.doc}; {item.check.allowed}"}
         else:
             properties[key] = {**item.check.json(), "default": copy.deepcopy(item.default),
                                "description": f"{item.doc}; {item.check.allowed}"}
     schema = {"type": "object", "properties": properties, "additionalProperties": False}
+    if required:
+        schema["required"] = required
     if title is not None:
         schema = {"$schema": "https://json-schema.org/draft/2020-12/schema", "title": title, **schema}
     return schema

@@ -9,6 +9,7 @@ import pytest
 import xarray as xr
 
 from sphablate.study import StudyError, ablation, make_ablation_plan, make_plan
+from sphablate.study import claims as paper_claims
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -35,7 +36,7 @@ def cube(datasets, variants, fluences, depth, pe=None, ev=None, tau=None, runs=N
 
 def test_intensity_is_the_papers():
     # docs/physics_notes.md Sec. 2 / C4: 21.5 and 86.2 GW/cm2 at 0.5 ns; 0.79 and 1.07 GW/cm2 at 35 ns
-    got = ablation.intensity_GW_cm2([5, 20, 12.9, 17.4], [0.5, 0.5, 35, 35])
+    got = paper_claims.intensity_GW_cm2([5, 20, 12.9, 17.4], [0.5, 0.5, 35, 35])
     assert np.allclose(got, [21.5, 86.2, 0.79, 1.07], rtol=0.006, atol=0)
 
 
@@ -110,14 +111,14 @@ def test_shared_with():
 
 
 def test_onset():
-    o = ablation.onset([9, 12.9, 17.4, 27.75], [0, 0, 0.2, 0.6])
+    o = paper_claims.onset([9, 12.9, 17.4, 27.75], [0, 0, 0.2, 0.6])
     assert o["status"] == "within" and (o["lower"], o["upper"]) == (12.9, 17.4)
     assert o["estimate"] == pytest.approx(15.15) and o["resolution"] == pytest.approx(2.25)
-    assert ablation.onset([9, 20], [0, 0])["status"] == "not_reached"
-    assert ablation.onset([9, 20], [0.1, 0.3])["status"] == "below_range"
-    assert ablation.onset([], [])["status"] == "no_runs"
+    assert paper_claims.onset([9, 20], [0, 0])["status"] == "not_reached"
+    assert paper_claims.onset([9, 20], [0.1, 0.3])["status"] == "below_range"
+    assert paper_claims.onset([], [])["status"] == "no_runs"
     # unsorted input and NaNs
-    assert ablation.onset([17.4, np.nan, 9], [0.2, 1.0, 0.0])["upper"] == 17.4
+    assert paper_claims.onset([17.4, np.nan, 9], [0.2, 1.0, 0.0])["upper"] == 17.4
 
 
 def _c5_cube(pe):
@@ -127,25 +128,25 @@ def _c5_cube(pe):
 
 
 def test_c5_agrees_when_onset_is_between_12p9_and_17p4():
-    result = ablation.check_c5(_c5_cube([0, 0, 0.2, 0.5, 1.0]))
+    result = paper_claims.check_c5(_c5_cube([0, 0, 0.2, 0.5, 1.0]))
     assert result.agrees is True
     assert "between 12.9 and 17.4 J/cm2" in result.statement and "0.2 um" in result.statement
     assert result.numbers["onset"]["resolution"] == pytest.approx(2.25)
 
 
 def test_c5_disagrees_with_a_late_onset_and_says_where():
-    result = ablation.check_c5(_c5_cube([0, 0, 0, 0.4, 1.0]))
+    result = paper_claims.check_c5(_c5_cube([0, 0, 0, 0.4, 1.0]))
     assert result.agrees is False and result.verdict == "DISAGREES"
     assert "between 17.4 and 27.8 J/cm2" in result.statement
-    never = ablation.check_c5(_c5_cube([0, 0, 0, 0, 0]))
+    never = paper_claims.check_c5(_c5_cube([0, 0, 0, 0, 0]))
     assert never.agrees is False and "none at any simulated fluence (up to 46.5 J/cm2)" in never.statement
-    early = ablation.check_c5(_c5_cube([0.2, 0.3, 0.4, 0.5, 1.0]))
+    early = paper_claims.check_c5(_c5_cube([0.2, 0.3, 0.4, 0.5, 1.0]))
     assert early.agrees is False and "already" in early.statement
 
 
 def test_c5_undecided_without_the_dataset():
     c = cube(["other"], ["full"], [1.0], [[[0.0]]])
-    assert ablation.check_c5(c).agrees is None
+    assert paper_claims.check_c5(c).agrees is None
 
 
 def _c6_cube(pe_share):
@@ -156,7 +157,7 @@ def _c6_cube(pe_share):
 
 
 def test_c6_agrees_with_a_crossover_near_1_GW_cm2():
-    result = ablation.check_c6(_c6_cube([0.0, 0.2, 0.6, 0.8, 0.9]))
+    result = paper_claims.check_c6(_c6_cube([0.0, 0.2, 0.6, 0.8, 0.9]))
     assert result.agrees is True
     n = result.numbers
     assert (n["n_runs_below"], n["n_evaporation_dominated_below"]) == (2, 2)
@@ -166,51 +167,51 @@ def test_c6_agrees_with_a_crossover_near_1_GW_cm2():
 
 
 def test_c6_disagrees_when_evaporation_dominates_above():
-    result = ablation.check_c6(_c6_cube([0.0, 0.0, 0.1, 0.2, 0.3]))
+    result = paper_claims.check_c6(_c6_cube([0.0, 0.0, 0.1, 0.2, 0.3]))
     assert result.agrees is False
     assert "evaporation still dominates 3 of 3 runs above it" in result.statement
-    falling = ablation.check_c6(_c6_cube([0.0, 0.0, 0.9, 0.6, 0.55]))
+    falling = paper_claims.check_c6(_c6_cube([0.0, 0.0, 0.9, 0.6, 0.55]))
     assert falling.agrees is False and falling.numbers["pe_share_falls_in"] == ["d"]
 
 
 def test_linear_fit():
-    fit = ablation.linear_fit([1, 2, 3, 4], [3, 5, 7, 9])
+    fit = paper_claims.linear_fit([1, 2, 3, 4], [3, 5, 7, 9])
     assert fit["slope"] == pytest.approx(2) and fit["intercept"] == pytest.approx(1)
     assert fit["r2"] == pytest.approx(1) and fit["n"] == 4
-    curved = ablation.linear_fit([1, 2, 3, 4, 5], [1, 4, 9, 16, 25])
+    curved = paper_claims.linear_fit([1, 2, 3, 4, 5], [1, 4, 9, 16, 25])
     assert curved["r2"] == pytest.approx(0.96257, abs=1e-5)  # 1 - SS_res/SS_tot = 1 - 14/374
-    assert np.isnan(ablation.linear_fit([1], [1])["slope"])
+    assert np.isnan(paper_claims.linear_fit([1], [1])["slope"])
 
 
 def _c7_cube(depth_of_intensity, fluences=(0.5, 5.0, 10.0, 15.0, 20.0)):
     fluences = np.asarray(fluences)
-    intensity = ablation.intensity_GW_cm2(fluences, 0.5)
+    intensity = paper_claims.intensity_GW_cm2(fluences, 0.5)
     return cube(["lutey2013_1064nm_0p5ns"], ["full"], fluences, [[depth_of_intensity(intensity)]], tau=[0.5])
 
 
 def test_c7_linear_and_not():
     # 0.5 J/cm2 lies outside 5-20 J/cm2 and is left out of the fit (its depth breaks the line)
-    linear = ablation.check_c7(_c7_cube(lambda i: np.where(i < 10, 0.0, 0.02 * i + 0.1)))
+    linear = paper_claims.check_c7(_c7_cube(lambda i: np.where(i < 10, 0.0, 0.02 * i + 0.1)))
     assert linear.agrees is True and linear.numbers["n"] == 4
     assert linear.numbers["slope"] == pytest.approx(0.02)
     assert "R^2 = 1.0000" in linear.statement
-    sqrt = ablation.check_c7(_c7_cube(lambda i: np.sqrt(np.maximum(i - 20.0, 0.0))))
+    sqrt = paper_claims.check_c7(_c7_cube(lambda i: np.sqrt(np.maximum(i - 20.0, 0.0))))
     assert sqrt.agrees is False and "DISAGREES" in sqrt.statement
-    two = ablation.check_c7(_c7_cube(lambda i: 0.01 * i, fluences=(0.5, 10.0, 20.0)))
+    two = paper_claims.check_c7(_c7_cube(lambda i: 0.01 * i, fluences=(0.5, 10.0, 20.0)))
     assert two.agrees is None
 
 
 def test_claims_settings():
     c = _c5_cube([0, 0, 0.2, 0.5, 1.0])
-    results = ablation.claims(c, {"C5": {"claim_fluences_J_cm2": [9.0, 12.9]}})
+    results = paper_claims.claims(c, {"C5": {"claim_fluences_J_cm2": [9.0, 12.9]}})
     assert set(results) == {"C5", "C6", "C7"}
     assert results["C5"].agrees is False  # onset at 17.4 is not within the overridden 9-12.9
     assert results["C7"].agrees is None   # the C7 dataset is not in this cube
     assert results["C5"].to_dict()["verdict"] == "DISAGREES"
     with pytest.raises(KeyError, match="C9"):
-        ablation.claims(c, {"C9": {}})
+        paper_claims.claims(c, {"C9": {}})
     with pytest.raises(KeyError, match="bogus"):
-        ablation.claims(c, {"C5": {"bogus": 1}})
+        paper_claims.claims(c, {"C5": {"bogus": 1}})
 
 
 # --------------------------------------------------------------------------

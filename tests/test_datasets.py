@@ -8,7 +8,7 @@ import pytest
 
 from sphablate import cli, datasets
 from sphablate.datasets import DatasetError
-from sphablate.study.config import complete_config
+from sphablate.study.config import load_config
 
 REPO = Path(__file__).resolve().parents[1]
 DATA = REPO / "data" / "experimental"
@@ -77,7 +77,32 @@ def test_bad_card_fields_are_all_reported(data_dir):
     with pytest.raises(DatasetError) as err:
         datasets.check_all(data_dir)
     message = str(err.value)
-    assert "wavelength_nm = 5320" in message and "pulse_mode = 'burst'" in message
+    assert "wavelength_nm = 5320: must be >= 200 and <= 2000 (nm)" in message
+    assert 'pulse_mode = "burst": must be one of "single", "multi"' in message
+
+
+def test_a_missing_or_unknown_card_key_is_named(data_dir):
+    path = data_dir / "colina2011_532nm_10ns.yaml"
+    text = path.read_text().replace("citation:", "citaton:")
+    path.write_text(text)
+    with pytest.raises(DatasetError) as err:
+        datasets.check_all(data_dir)
+    message = str(err.value)
+    assert "citaton = " in message and "unknown key; did you mean citation?" in message
+    assert "citation: missing (required: a non-empty string)" in message
+
+
+def test_the_card_spec_exports_a_json_schema_the_cards_pass():
+    jsonschema = pytest.importorskip("jsonschema")
+    import yaml
+
+    from sphablate.schema import json_schema
+
+    schema = json_schema(datasets.CARD_SPEC, title="sphablate dataset card")
+    validator = jsonschema.Draft202012Validator(schema)
+    for path in datasets.card_paths():
+        assert list(validator.iter_errors(yaml.safe_load(path.read_text()))) == [], path
+    assert list(validator.iter_errors({"format": datasets.FORMAT})) != []  # required keys missing
 
 
 def test_id_must_match_file_name(data_dir):
@@ -293,9 +318,9 @@ def test_two_points_on_one_run_are_refused_by_the_importer_the_points_file_and_t
         datasets.load_points(card.points_path)
     with pytest.raises(DatasetError, match="more than one point at 15 J/cm2"):
         datasets.check_all(data_dir)
-    config = complete_config({"study": "t", "datasets_dir": str(data_dir), "fluence_points": 2, "scene": {},
-                              "variants": {"full": {}}, "datasets": {"select": ["colina2011_1064nm_35ns"]}},
-                             Path(__file__).resolve().parents[1])
+    config = load_config(root=Path(__file__).resolve().parents[1], updates={
+        "study": "t", "datasets_dir": str(data_dir), "fluence_points": 2,
+        "datasets": {"select": ["colina2011_1064nm_35ns"]}})
     with pytest.raises((DatasetError, StudyError), match="more than one point at 15 J/cm2"):
         make_plan(config)
     frame = datasets.import_wpd(write_export(tmp_path / "ok.csv", "14.99998,0.5\n20,0.7\n"), card, replace=True)

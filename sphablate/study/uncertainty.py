@@ -664,7 +664,8 @@ def _units_of(key: str) -> str:
 
 
 def claims_across_band(unc, settings: dict | None = None) -> dict:
-    """The claim tests C5-C7 (:func:`sphablate.study.ablation.claims`) and C8 on every band sample.
+    """The claim tests C5-C7 (:func:`sphablate.study.claims.claims`) and C8 (:func:`~sphablate.study.claims.check_c8`)
+    on every band sample.
 
     Returns claim -> ``{"text", "agrees", "disagrees", "undecided", "undecided_because", "n",
     "share_agrees", "nominal"}`` (the counts over the band samples, the reasons of the undecided ones;
@@ -674,7 +675,7 @@ def claims_across_band(unc, settings: dict | None = None) -> dict:
     """
     import xarray as xr
 
-    from .ablation import claims
+    from .claims import C8_DEFAULTS, claims
 
     rows = np.flatnonzero(unc["design"].values == BAND)
     picked = np.concatenate([[0], rows])
@@ -684,8 +685,7 @@ def claims_across_band(unc, settings: dict | None = None) -> dict:
          for name in ("ablation_depth", "depth_phase_explosion", "depth_evaporation")},
         coords={"dataset": unc["dataset"].values, "variant": variants, "fluence": unc["fluence"].values,
                 "pulse_duration_ns": ("dataset", unc["pulse_duration_ns"].values)})
-    c8 = {"dataset": "lutey2013_515nm_10ns_single", "fluence_J_cm2": 7.5, "min_depth_um": 1e-3,
-          "min_rise_Tc": 0.02, **((settings or {}).get("C8") or {})}
+    c8 = {**C8_DEFAULTS, **((settings or {}).get("C8") or {})}
     others = {k: v for k, v in (settings or {}).items() if k != "C8"}
     out: dict = {}
     for variant in variants:
@@ -708,31 +708,16 @@ def claims_across_band(unc, settings: dict | None = None) -> dict:
 
 
 def _check_c8(unc, sample: int, settings: dict):
-    """C8 on one sample: recession mainly after the pulse peak, and slower surface heating from 0.8 Tc
-    (up to 0.91 Tc or the peak, if lower) than from 0.7 to 0.8 Tc."""
-    from .ablation import ClaimResult
+    """C8 (:func:`sphablate.study.claims.check_c8`) on the observables of one sample's run."""
+    from .claims import check_c8
 
-    text = ("10 ns, 515 nm, 7.5 J/cm2: surface recession occurs mainly after 5 ns; between 0.8 and 0.91 Tc "
-            "the surface heats more slowly")
     dataset, fluence = settings["dataset"], simulated_fluence(settings["fluence_J_cm2"])
     if dataset not in unc["dataset"].values or fluence not in unc["fluence"].values:
-        return ClaimResult("C8", text, None, f"no run of {dataset} at {fluence:g} J/cm2")
-    v = {name: float(unc[name].sel(sample=sample, dataset=dataset, fluence=fluence))
-         for name in ("ablation_depth", "depth_at_pulse_peak", "time_to_0p7_Tc", "time_to_0p8_Tc",
-                      "time_to_0p91_Tc", "time_of_peak_temperature", "peak_surface_temperature",
-                      "critical_temperature_K")}
-    if not v["ablation_depth"] > settings["min_depth_um"]:
-        return ClaimResult("C8", text, None, "nothing removed", v)
-    v["recession_after_peak"] = 1.0 - v["depth_at_pulse_peak"] / v["ablation_depth"]
-    peak = v["peak_surface_temperature"] / v["critical_temperature_K"]
-    if not math.isfinite(v["time_to_0p8_Tc"]) or peak < 0.8 + settings["min_rise_Tc"]:
-        return ClaimResult("C8", text, None, "the surface does not heat beyond 0.8 Tc", v)
-    top = min(0.91, peak)
-    t_top = v["time_to_0p91_Tc"] if peak >= 0.91 else v["time_of_peak_temperature"]
-    v["heating_rate_ratio"] = ((top - 0.8) / (t_top - v["time_to_0p8_Tc"])) / (
-        0.1 / (v["time_to_0p8_Tc"] - v["time_to_0p7_Tc"]))
-    return ClaimResult("C8", text, bool(v["recession_after_peak"] > 0.5 and v["heating_rate_ratio"] < 1.0),
-                       "", v)
+        return check_c8(None, settings)
+    return check_c8({name: float(unc[name].sel(sample=sample, dataset=dataset, fluence=fluence))
+                     for name in ("ablation_depth", "depth_at_pulse_peak", "time_to_0p7_Tc", "time_to_0p8_Tc",
+                                  "time_to_0p91_Tc", "time_of_peak_temperature", "peak_surface_temperature",
+                                  "critical_temperature_K")}, settings)
 
 
 # --------------------------------------------------------------------------

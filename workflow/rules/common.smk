@@ -6,10 +6,9 @@ import os
 
 from sphablate import _cache
 from sphablate.io import write_netcdf_atomic
-from sphablate.study import ablation as _ablation
 from sphablate.study import config as _config
 from sphablate.study import crater as _crater
-from sphablate.study import plan as _plan
+from sphablate.study import registry as _registry
 from sphablate.study import resources as _resources
 from sphablate.study import speed_accuracy as _speed_accuracy
 from sphablate.study import stability as _stability
@@ -19,25 +18,21 @@ from sphablate.study import uncertainty as _uncertainty
 # one owner of the config's defaults, which the scripts and tests load the same way)
 _config.complete_config(config, workflow.basedir)
 
-# The study expanded into runs (sphablate.study.make_plan reads the dataset cards and points).
-PLAN = _plan.make_plan(config)
-# The ablation study (config: ablation; target ablation_study): its own entries over runs named
-# like the main study's (shared where the scene is identical); None without an ablation section.
-ABLATION = _ablation.make_ablation_plan(config, PLAN)
-# The speed/accuracy sweep and the stability corners (docs/speed_accuracy.md; config: speed_accuracy,
-# stability; rules speed_accuracy, stability): None without their config section.
-SPEED_ACCURACY = _speed_accuracy.make_speed_accuracy_plan(config, PLAN)
-STABILITY = _stability.make_stability_plan(config, PLAN)
-# The craters of a round spot per dataset (config: crater; rules crater_collect, crater).
-CRATER = _crater.make_crater_plan(config, PLAN)
-# The input uncertainty (config: uncertainty; rules uncertainty_*): its own jobs, not simulate batches
-# (hundreds of short runs per job, one part file each); None without the section.
-UNCERTAINTY = _uncertainty.make_uncertainty_plan(config, PLAN)
+# The study expanded into runs (sphablate.study.make_plan reads the dataset cards and points) and every sub-study
+# registered in sphablate.study.registry, each None without its config section: the ablation study (target
+# ablation_study: its own entries over runs named like the main study's, shared where the scene is identical); the
+# speed/accuracy sweep and the stability corners (docs/speed_accuracy.md); the craters of a round spot; the input
+# uncertainty (its own jobs, not simulate batches: hundreds of short runs per job, one part file each).
+PLANS = _registry.make_plans(config)
+PLAN = PLANS[_registry.MAIN]
+ABLATION = PLANS["ablation"]
+SPEED_ACCURACY = PLANS["speed_accuracy"]
+STABILITY = PLANS["stability"]
+CRATER = PLANS["crater"]
+UNCERTAINTY = PLANS["uncertainty"]
 UNCERTAINTY_JOB_BY_NAME = {job.name: job for job in UNCERTAINTY.jobs} if UNCERTAINTY else {}
 # The simulate jobs: every run of every plan once, the main study's first (workflow/rules/simulate.smk).
-BATCHES = _plan.batches(
-    [PLAN, ABLATION, UNCERTAINTY, SPEED_ACCURACY, STABILITY, CRATER], config["run_batches"]
-)
+BATCHES = _registry.study_batches(PLANS, config)
 STUDY = PLAN.study
 RESULTS = f"results/{STUDY}"
 REPORTS = f"reports/{STUDY}"

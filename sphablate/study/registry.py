@@ -1,0 +1,46 @@
+"""The sub-studies of a study, in one place: each is a function from the config (and the main study's plan) to its
+plan, or None when the config has no section for it. The workflow (``workflow/rules/common.smk``), the simulate
+batches and ``sphablate study summary`` all build the plans here, so a new sub-study is registered once.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from .ablation import make_ablation_plan
+from .crater import make_crater_plan
+from .plan import batches, make_plan
+from .speed_accuracy import make_speed_accuracy_plan
+from .stability import make_stability_plan
+from .uncertainty import make_uncertainty_plan
+
+__all__ = ["MAIN", "SUB_STUDIES", "make_plans", "study_batches"]
+
+#: the main study's name among the plans (the default target: runs, depths.nc, metrics.csv, Figs 3-10)
+MAIN = "main"
+#: sub-study name -> the function that plans it, in the order their runs are batched (a run belongs to the first
+#: plan that has it: the main study, then these)
+SUB_STUDIES = {
+    "ablation": make_ablation_plan,
+    "uncertainty": make_uncertainty_plan,
+    "speed_accuracy": make_speed_accuracy_plan,
+    "stability": make_stability_plan,
+    "crater": make_crater_plan,
+}
+
+
+def make_plans(config: dict, basedir: str | Path = ".") -> dict:
+    """Name -> plan of the main study (:data:`MAIN`) and of every sub-study (None where the config has no section),
+    from a complete config (:func:`sphablate.study.config.load_config`)."""
+    main = make_plan(config, basedir)
+    plans: dict = {MAIN: main}
+    for name, make in SUB_STUDIES.items():
+        plans[name] = make(config, main, basedir)
+    return plans
+
+
+def study_batches(plans: dict, config: dict) -> list:
+    """The simulate jobs of every plan (:func:`sphablate.study.plan.batches`, ``config["run_batches"]`` per
+    condition and variant)."""
+    return batches([plans[MAIN], *(plans[name] for name in SUB_STUDIES)], config["run_batches"])
+

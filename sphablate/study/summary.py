@@ -1,0 +1,126 @@
+"""What a study is, counted from its plans without simulating: runs, simulate batches and uncertainty jobs per target,
+and (with Snakemake's dry run) the jobs of each target. ``sphablate study summary`` prints it; the counts the docs
+quote come from it (tests/test_summary.py).
+"""
+
+from __future__ import annotations
+
+import re
+import subprocess
+import sys
+from collections import Counter
+from pathlib import Path
+
+from .plan import EVOLUTION, PREDICTION
+from .registry import MAIN, SUB_STUDIES, make_plans, study_batches
+
+__all__ = ["TARGETS", "count_jobs", "format_summary", "summarise"]
+
+#: the workflow's targets: the default (the main study and the uncertainty band its figures draw) and each
+#: sub-study's own
+TARGETS = {MAIN: "all", "ablation": "ablation_study", "uncertainty": "uncertainty", "speed_accuracy": "speed_accuracy",
+           "stability": "stability", "crater": "crater"}
+
+
+def _run_kinds(runs, readings) -> dict:
+    """Runs by what they are: predictions, each of the config's ``readings`` by name, other readings (a sub-study's
+    scenes run as given), the evolution run."""
+    kinds = Counter()
+    for run in runs:
+        if run.variant == EVOLUTION:
+            kinds["evolution"] += 1
+        elif run.kind == PREDICTION:
+            kinds["predictions"] += 1
+        else:
+            kinds[f"reading {run.variant}" if run.variant in readings else "scenes as given"] += 1
+    return dict(sorted(kinds.items()))
+
+
+def summarise(config: dict, basedir: str | Path = ".") -> dict:
+    """Counts of a complete study config (:func:`sphablate.study.config.load_config`), per target: the runs it needs
+    (all, by kind, and those the main study does not have) and the simulate batches that hold them (a batch is
+    one job: it runs all its runs); for the uncertainty study its design rows, (laser, fluence) pairs, column runs
+    and jobs. The default target needs the main study's runs and the uncertainty band's nominal predictions."""
+    plans = make_plans(config, basedir)
+    batches = study_batches(plans, config)
+    main_runs = set(plans[MAIN].runs)
+    out = {"study": plans[MAIN].study, "plans": {}}
+    for name in [MAIN, *SUB_STUDIES]:
+        plan = plans[name]
+        if plan is None:
+            continue
+        needed = set(plan.runs)
+        if name == MAIN and plans["uncertainty"] is not None:
+            needed |= set(plans["uncertainty"].runs)
+        held = [b for b in batches if any(run.key in needed for run in b.runs)]
+        simulated = [run for b in held for run in b.runs]
+        entry = {"runs": len(needed), "own_runs": len(needed - main_runs), "batches": len(held),
+                 "batch_runs": len(simulated), "kinds": _run_kinds(simulated, config["readings"]),
+                 "plan_runs": len(plan.runs), "plan_kinds": _run_kinds(plan.runs.values(), config["readings"])}
+        if name == "uncertainty":
+            design = Counter(str(kind) for kind in plan.design)
+            pairs = sum(len(c.fluences) for c in plan.conditions.values())
+            entry.update(design_rows=len(plan.design), design=dict(sorted(design.items())), fluence_pairs=pairs,
+                         column_runs=plan.n_runs, jobs=len(plan.jobs))
+        out["plans"][name] = entry
+    return out
+
+
+def count_jobs(target: str, configfiles=(), cwd: str | Path = ".") -> dict:
+    """Rule -> jobs of ``snakemake -n --forceall TARGET`` (with ``--configfile`` overlays), and ``"total"``:
+    Snakemake's own count of the target's jobs from empty results, by a dry run (nothing is run or deleted).
+
+    Raises
+    ------
+    RuntimeError
+        When the dry run fails (its output in the message).
+    """
+    command = [sys.executable, "-m", "snakemake", "-n", "--forceall", "--quiet", "rules", "--cores", "2", target]
+    for path in configfiles:
+        command += ["--configfile", str(path)]
+    result = subprocess.run(command, cwd=cwd, capture_output=True, text=True)
+    if result.returncode != 0:
+        raise RuntimeError(f"snakemake -n {target} failed:\n{result.stdout}{result.stderr}")
+    jobs = {}
+    for line in (result.stdout + result.stderr).splitlines():
+        match = re.match(r"^\s*(\S+)\s+(\d+)\s*$", line)
+        if match:
+            jobs[match.group(1)] = int(match.group(2))
+    if "total" not in jobs:
+        raise RuntimeError(f"snakemake -n {target}: no job count in its output:\n{result.stdout}{result.stderr}")
+    return jobs
+
+
+def _rule_group(rule: str) -> str:
+    if rule.startswith("simulate_"):
+        return "simulate batches"
+    if rule.startswith("uncertainty_") and rule != "uncertainty_collect":
+        return "uncertainty parts"
+    return "collection and figures"
+
+
+def format_summary(summary: dict, jobs: dict | None = None) -> str:
+    """The summary as text: one block per plan, with its target's jobs where counted."""
+    lines = [f"study {summary['study']}"]
+    for name, entry in summary["plans"].items():
+        target = TARGETS[name]
+        lines.append(f"{name} (snakemake {target}):")
+        kinds = ", ".join(f"{n} {kind}" for kind, n in entry["kinds"].items())
+        own = f" ({entry['own_runs']} not in the main study's plan)" if entry["own_runs"] else ""
+        plan_kinds = ", ".join(f"{n} {kind}" for kind, n in entry["plan_kinds"].items())
+        lines.append(f"  runs of its plan: {entry['plan_runs']} = {plan_kinds}")
+        lines.append(f"  runs needed: {entry['runs']}{own}")
+        lines.append(f"  simulate batches holding them: {entry['batches']}, which run {entry['batch_runs']} runs = "
+                     f"{kinds}")
+        if name == "uncertainty":
+            design = ", ".join(f"{n} {kind}" for kind, n in entry["design"].items())
+            lines.append(f"  design rows: {entry['design_rows']} ({design}) x {entry['fluence_pairs']} (laser, "
+                         f"fluence) pairs = {entry['column_runs']:,} column runs in {entry['jobs']} jobs")
+        if jobs and target in jobs:
+            groups = Counter()
+            for rule, n in jobs[target].items():
+                if rule != "total":
+                    groups[_rule_group(rule)] += n
+            detail = ", ".join(f"{n} {group}" for group, n in sorted(groups.items()))
+            lines.append(f"  jobs from empty results: {jobs[target]['total']}" + (f" ({detail})" if detail else ""))
+    return "\n".join(lines)
