@@ -81,6 +81,17 @@ def _normalised_scene(scene: dict, material_cache: dict) -> dict:
                   {"material_parameters": kept}) if kept != overrides else scene
 
 
+def collect_ablation(plan: Plan, run_files: dict, config: dict) -> xr.Dataset:
+    """The ablation runs into one depth cube on (dataset, variant, fluence)
+    (:func:`sphablate.study.collect.collect_depths`), titled, with the config's ``ablation`` section recorded."""
+    from .collect import collect_depths
+
+    depths = collect_depths(plan, run_files)
+    depths.attrs["title"] = f"sphablate study {plan.study}: ablation study, depth against fluence per variant"
+    depths.attrs["ablation"] = str(config["ablation"])
+    return depths
+
+
 def ablation_fluences(card: Card, n: int, measured=(), include_measured: bool = True,
                       extra=()) -> list[float]:
     """The ablation study's fluences of a dataset: :func:`fluence_grid` plus ``extra`` [J/cm2].

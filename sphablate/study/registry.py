@@ -7,14 +7,15 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .ablation import make_ablation_plan
-from .crater import make_crater_plan
+from .ablation import collect_ablation, make_ablation_plan
+from .collect import collect_depths
+from .crater import collect_craters, make_crater_plan
 from .plan import batches, make_plan
-from .speed_accuracy import make_speed_accuracy_plan
-from .stability import make_stability_plan
+from .speed_accuracy import collect_speed_accuracy, make_speed_accuracy_plan
+from .stability import make_stability_plan, stability_table
 from .uncertainty import make_uncertainty_plan
 
-__all__ = ["MAIN", "SUB_STUDIES", "make_plans", "study_batches"]
+__all__ = ["COLLECTORS", "MAIN", "SUB_STUDIES", "make_plans", "study_batches"]
 
 #: the main study's name among the plans (the default target: runs, depths.nc, metrics.csv, Figs 3-10)
 MAIN = "main"
@@ -26,6 +27,18 @@ SUB_STUDIES = {
     "speed_accuracy": make_speed_accuracy_plan,
     "stability": make_stability_plan,
     "crater": make_crater_plan,
+}
+
+
+#: plan name -> its collection: (plan, run key -> netCDF path, config) -> the Dataset or table of its collect rule
+#: (``workflow/rules/common.smk``, ``collect_runs``); the uncertainty study collects its part files instead
+COLLECTORS = {
+    MAIN: lambda plan, run_files, config: collect_depths(plan, run_files),
+    "ablation": collect_ablation,
+    "speed_accuracy": lambda plan, run_files, config: collect_speed_accuracy(plan, run_files),
+    "stability": lambda plan, run_files, config: stability_table(plan, run_files,
+                                                                 config["stability"]["energy_tolerance"]),
+    "crater": lambda plan, run_files, config: collect_craters(plan, run_files),
 }
 
 

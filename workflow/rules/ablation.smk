@@ -20,17 +20,15 @@ ABLATION_TABLES = [
 rule ablation_depths:
     """Collect the ablation runs into one netCDF cube on (dataset, variant, fluence)."""
     input:
-        runs=ABLATION.dataset_run_paths(RESULTS) if ABLATION else [],
+        runs=list(collected_runs("ablation", entries_only=True).values()),
         cards=ABLATION.card_files() if ABLATION else [],
         points=ABLATION.points_files() if ABLATION else [],
     output:
         f"{RESULTS}/ablation/depths.nc",
     log:
         f"{RESULTS}/logs/ablation_depths.log",
-    conda:
-        "../envs/sphablate.yaml"
-    script:
-        "../scripts/ablation_depths.py"
+    run:
+        collect_runs("ablation", input, output, log, entries_only=True)
 
 
 rule ablation_study:

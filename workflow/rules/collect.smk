@@ -4,17 +4,15 @@
 rule depths:
     """Collect every prediction (with its discretisation error), every reading and the measured points into one netCDF cube."""
     input:
-        runs=PLAN.dataset_run_paths(RESULTS),
+        runs=list(collected_runs(MAIN, entries_only=True).values()),
         cards=PLAN.card_files(),
         points=PLAN.points_files(),
     output:
         f"{RESULTS}/depths.nc",
     log:
         f"{RESULTS}/logs/depths.log",
-    conda:
-        "../envs/sphablate.yaml"
-    script:
-        "../scripts/collect_depths.py"
+    run:
+        collect_runs(MAIN, input, output, log, entries_only=True)
 
 
 rule metrics:
@@ -30,10 +28,8 @@ rule metrics:
         ),
     log:
         f"{RESULTS}/logs/metrics.log",
-    conda:
-        "../envs/sphablate.yaml"
-    script:
-        "../scripts/metrics.py"
+    run:
+        write_metrics(input, output, log)
 
 
 rule optics:

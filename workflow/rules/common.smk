@@ -5,13 +5,11 @@ import json
 import os
 
 from sphablate import _cache
-from sphablate.io import write_netcdf_atomic
+from sphablate.io import load_dataset, write_netcdf_atomic, write_text_atomic
+from sphablate.study import collect as _collect
 from sphablate.study import config as _config
-from sphablate.study import crater as _crater
 from sphablate.study import registry as _registry
 from sphablate.study import resources as _resources
-from sphablate.study import speed_accuracy as _speed_accuracy
-from sphablate.study import stability as _stability
 from sphablate.study import uncertainty as _uncertainty
 
 # every schema violation named by its key path, then the schema's defaults filled in (sphablate.study.config: the
@@ -24,7 +22,8 @@ _config.complete_config(config, workflow.basedir)
 # speed/accuracy sweep and the stability corners (docs/speed_accuracy.md); the craters of a round spot; the input
 # uncertainty (its own jobs, not simulate batches: hundreds of short runs per job, one part file each).
 PLANS = _registry.make_plans(config)
-PLAN = PLANS[_registry.MAIN]
+MAIN = _registry.MAIN
+PLAN = PLANS[MAIN]
 ABLATION = PLANS["ablation"]
 SPEED_ACCURACY = PLANS["speed_accuracy"]
 STABILITY = PLANS["stability"]
@@ -59,17 +58,39 @@ EVOLUTION_FIGURES = {
 DEPTH_FIGURES = {f"{fig['name']}_depth_vs_fluence": fig for fig in PLAN.depth_figures}
 
 
-def extra_plan(name):
-    """The speed_accuracy, stability or crater plan (their rules need the config section)."""
-    plan = {"speed_accuracy": SPEED_ACCURACY, "stability": STABILITY, "crater": CRATER}[name]
+def collected_runs(name, entries_only=False):
+    """Run key -> netCDF path of the runs that plan ``name`` collects: every run of the plan, or with ``entries_only``
+    those of its depth cube's entries (the collecting job's ``input.runs`` is this dict's values)."""
+    plan = PLANS[name]
     if plan is None:
-        raise ValueError(f"config has no '{name}:' section (see config/config.yaml, docs/speed_accuracy.md)")
-    return plan
+        return {}
+    keys = sorted({entry["run"] for entry in plan.entries}) if entries_only else sorted(plan.runs)
+    return {key: plan.runs[key].path(RESULTS) for key in keys}
 
 
-def plan_run_files(plan):
-    """Run key -> netCDF path of every run of a plan (the collection functions' run_files)."""
-    return {key: run.path(RESULTS) for key, run in plan.runs.items()}
+def write_metrics(input, output, log):
+    """metrics.csv from depths.nc (sphablate.study.collect.study_metrics), with the band scores when the study has
+    an uncertainty.nc; the table also goes to the log."""
+    band = load_dataset(input.uncertainty[0]) if input.uncertainty else None
+    table = _collect.study_metrics(load_dataset(input.depths), PLAN, band)
+    write_text_atomic(table.to_csv(index=False, float_format="%.6g"), output[0])
+    with open(log[0], "w") as out:
+        out.write(table.to_string(index=False) + "\n")
+
+
+def collect_runs(name, input, output, log, entries_only=False):
+    """The one collection pattern: the runs of plan ``name``, read from the job's ``input.runs``, into its collection
+    (sphablate.study.registry.COLLECTORS), written atomically; the log says what was read and written."""
+    if PLANS[name] is None:
+        raise ValueError(f"config has no '{name}:' section (see config/config.yaml and docs/workflow.md)")
+    files = dict(zip(collected_runs(name, entries_only), input.runs))
+    result = _registry.COLLECTORS[name](PLANS[name], files, config)
+    if hasattr(result, "to_netcdf"):
+        write_netcdf_atomic(result, output[0])
+    else:
+        write_text_atomic(result.to_csv(index=False), output[0])
+    with open(log[0], "w") as out:
+        out.write(f"{name}: {len(files)} runs -> {output[0]}\n{result}\n")
 
 
 def ablation_section():

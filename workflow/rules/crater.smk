@@ -10,14 +10,13 @@ CRATER_PNGS = ["profiles", "volume"]
 rule crater_collect:
     """Every crater run's profile on one radius grid, central depth, volume, diameter and model."""
     input:
-        runs=sorted(CRATER.run_paths(RESULTS)) if CRATER else [],
+        runs=list(collected_runs("crater").values()),
     output:
         f"{RESULTS}/craters.nc",
     log:
         f"{RESULTS}/logs/crater_collect.log",
     run:
-        plan = extra_plan("crater")
-        write_netcdf_atomic(_crater.collect_craters(plan, plan_run_files(plan)), output[0])
+        collect_runs("crater", input, output, log)
 
 
 rule crater:

@@ -11,14 +11,13 @@ SPEED_ACCURACY_PNGS = ["convergence", "pareto"]
 rule speed_accuracy_collect:
     """Depth, wall time, steps of every sweep point; convergence order, Richardson depth, recommendation."""
     input:
-        runs=sorted(SPEED_ACCURACY.run_paths(RESULTS)) if SPEED_ACCURACY else [],
+        runs=list(collected_runs("speed_accuracy").values()),
     output:
         f"{RESULTS}/speed_accuracy.nc",
     log:
         f"{RESULTS}/logs/speed_accuracy_collect.log",
     run:
-        plan = extra_plan("speed_accuracy")
-        write_netcdf_atomic(_speed_accuracy.collect_speed_accuracy(plan, plan_run_files(plan)), output[0])
+        collect_runs("speed_accuracy", input, output, log)
 
 
 rule speed_accuracy:

@@ -10,16 +10,13 @@ STABILITY_PNGS = ["checks", "cost"]
 rule stability_table:
     """One row per run: steps, wall time, audit error, max T in the target vs Tc, NaN and monotone checks."""
     input:
-        runs=sorted(STABILITY.run_paths(RESULTS)) if STABILITY else [],
+        runs=list(collected_runs("stability").values()),
     output:
         report(f"{RESULTS}/stability.csv", caption="../report/stability.rst", category="Stability"),
     log:
         f"{RESULTS}/logs/stability_table.log",
-    params:
-        tolerance=lambda wc: float(config["stability"].get("energy_tolerance", 1e-9)),
     run:
-        plan = extra_plan("stability")
-        _stability.stability_table(plan, plan_run_files(plan), params.tolerance).to_csv(output[0], index=False)
+        collect_runs("stability", input, output, log)
 
 
 rule stability:
