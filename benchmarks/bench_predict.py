@@ -18,9 +18,9 @@ import json
 import platform
 import time
 
-from sphablate.verification.finite_volume import solve_ablation
 from sphablate.prediction import predict, prediction_scene
 from sphablate.scene import Scene
+from sphablate.verification.finite_volume import solve_ablation
 
 #: (wavelength nm, pulse ns, fluence J/cm2, finite-volume cell nm)
 SCENES = [(515, 10, 7.5, 16), (515, 10, 25, 16), (532, 10, 15, 16), (1064, 35, 46.5, 16), (1064, 0.5, 10, 4),
