@@ -208,3 +208,26 @@ def write_netcdf_atomic(ds: xr.Dataset, path: str | os.PathLike) -> None:
         Destination file.
     """
     _replace_atomically(path, lambda part: _cf_ready(_netcdf_safe(ds)).to_netcdf(part, engine="netcdf4"))
+
+
+def write_tables(tables: dict, directory: str | os.PathLike) -> list[Path]:
+    """Write a report's tables, each atomically, into ``directory``: a DataFrame as CSV (its index too when it is
+    not a plain row number), anything else as JSON (numbers as floats). Returns the paths written.
+
+    ``tables`` maps a file name (``*.csv`` or ``*.json``) to its table."""
+    import json
+
+    import pandas as pd
+
+    directory = Path(directory)
+    directory.mkdir(parents=True, exist_ok=True)
+    written = []
+    for name, table in tables.items():
+        path = directory / name
+        if isinstance(table, pd.DataFrame):
+            text = table.to_csv(index=not isinstance(table.index, pd.RangeIndex))
+        else:
+            text = json.dumps(table, indent=1, default=float)
+        write_text_atomic(text, path)
+        written.append(path)
+    return written

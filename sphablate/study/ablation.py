@@ -20,6 +20,7 @@ The paper's claims C5-C8, which the ablation report and the uncertainty band bot
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import numpy as np
@@ -347,6 +348,42 @@ def overall_ranking(table: pd.DataFrame) -> pd.DataFrame:
     out = pd.DataFrame(rows).set_index("input")
     out["rank"] = out["mean_effect_percent"].rank(ascending=False, method="min")
     return out.sort_values("rank", na_position="last")
+
+
+# --------------------------------------------------------------------------
+# the report's tables
+# --------------------------------------------------------------------------
+
+
+def report_tables(depths: xr.Dataset, sensitivity_groups: dict, claim_overrides: dict | None = None) -> dict:
+    """The ablation report's tables by file name (``workflow/rules/ablation.smk`` writes them, the notebook shows
+    them): ``relative_change.csv`` (:func:`depth_changes`), ``sensitivity.csv`` and ``sensitivity_overall.csv``
+    (:func:`sensitivity` over the variants of each group the cube has, :func:`overall_ranking`), ``mechanisms.csv``
+    and ``onsets.csv`` (C6, C5 in detail), ``omissions.csv`` (:func:`omission_effects`), ``scorecard.csv`` (the
+    claims per reading) and ``claims.json`` (the verdicts with their statements, the claims' settings, the ranking,
+    the variants that share the full model's runs)."""
+    from .claims import claim_settings, claims, mechanism_table, onset_table, scorecard
+
+    variants = {str(v) for v in depths["variant"].values}
+    groups = {group: [v for v in members if v in variants] for group, members in sensitivity_groups.items()}
+    settings = claim_settings(claim_overrides)
+    results = claims(depths, claim_overrides)
+    card = scorecard(depths, claim_overrides)
+    c5, c6 = settings["C5"], settings["C6"]
+    onsets = onset_table(depths, c5["dataset"], threshold=c5["threshold_um"]) \
+        if c5["dataset"] in depths["dataset"].values else pd.DataFrame()
+    mechanisms = mechanism_table(depths, c6["variant"], c6["datasets"], c6["min_depth_um"])
+    omissions = omission_effects(depths)
+    table = sensitivity(depths, groups)
+    overall = overall_ranking(table)
+    summary = {"study": depths.attrs.get("study"), "variants": depths.attrs.get("variants"),
+               "claims": {name: r.to_dict() for name, r in results.items()}, "claim_settings": settings,
+               "scorecard": card.to_dict(orient="records"), "top_sensitivities": list(overall.index[:3]),
+               "overall_ranking": json.loads(overall.to_json(orient="index")),
+               "shared_with_full": shared_with(depths), "omissions": json.loads(omissions.to_json(orient="records"))}
+    return {"relative_change.csv": depth_changes(depths), "sensitivity.csv": table, "sensitivity_overall.csv": overall,
+            "mechanisms.csv": mechanisms, "onsets.csv": onsets, "omissions.csv": omissions, "scorecard.csv": card,
+            "claims.json": summary}
 
 
 # --------------------------------------------------------------------------

@@ -31,11 +31,32 @@ rule ablation_depths:
         collect_runs("ablation", input, output, log, entries_only=True)
 
 
+rule ablation_tables:
+    """The report's tables: depth changes, sensitivity ranking, the claims C5-C7 and their scorecard, C9's omissions."""
+    input:
+        depths=f"{RESULTS}/ablation/depths.nc",
+    output:
+        [f"{ABLATION_DIR}/{name}" for name in ABLATION_TABLES],
+    log:
+        f"{RESULTS}/logs/ablation_tables.log",
+    run:
+        write_report_tables(
+            _ablation.report_tables(
+                load_dataset(input.depths),
+                ablation_section().get("sensitivity") or {},
+                ablation_section().get("claims") or {},
+            ),
+            output,
+            log,
+        )
+
+
 rule ablation_study:
     """The ablation-study report: depth per variant, changes vs full, sensitivity ranking, C5-C7."""
     input:
         notebook="workflow/notebooks/ablation_study.ipynb",
         depths=f"{RESULTS}/ablation/depths.nc",
+        tables=[f"{ABLATION_DIR}/{name}" for name in ABLATION_TABLES],
     output:
         html=report(
             f"{REPORTS}/ablation_study.html",
@@ -47,7 +68,6 @@ rule ablation_study:
             report(f"{ABLATION_DIR}/{name}.png", caption="../report/ablation.rst", category="Ablation study")
             for name in ABLATION_PNGS
         ],
-        tables=[f"{ABLATION_DIR}/{name}" for name in ABLATION_TABLES],
     log:
         f"{RESULTS}/logs/figures/ablation_study.log",
     conda:
@@ -57,7 +77,6 @@ rule ablation_study:
             {
                 "depths_path": _abs(input.depths),
                 "sensitivity": ablation_section().get("sensitivity") or {},
-                "claims": ablation_section().get("claims") or {},
                 "output_dir": _abs(ABLATION_DIR),
             }
         ),

@@ -5,7 +5,8 @@ import json
 import os
 
 from sphablate import _cache
-from sphablate.io import load_dataset, write_netcdf_atomic, write_text_atomic
+from sphablate.io import load_dataset, write_netcdf_atomic, write_tables, write_text_atomic
+from sphablate.study import ablation as _ablation
 from sphablate.study import collect as _collect
 from sphablate.study import config as _config
 from sphablate.study import registry as _registry
@@ -76,6 +77,14 @@ def write_metrics(input, output, log):
     write_text_atomic(table.to_csv(index=False, float_format="%.6g"), output[0])
     with open(log[0], "w") as out:
         out.write(table.to_string(index=False) + "\n")
+
+
+def write_report_tables(tables, output, log):
+    """A report's tables (file name -> table, see sphablate.io.write_tables) into the directory of ``output``; the
+    notebooks only show them. The log lists what was written."""
+    written = write_tables(tables, os.path.dirname(output[0]))
+    with open(log[0], "w") as out:
+        out.write("\n".join(str(path) for path in written) + "\n")
 
 
 def collect_runs(name, input, output, log, entries_only=False):

@@ -54,11 +54,28 @@ rule uncertainty_collect:
         "../scripts/uncertainty_collect.py"
 
 
+rule uncertainty_tables:
+    """The report's tables: bands, Sobol' indices, the input ranking, the claims C5-C8 across the band."""
+    input:
+        uncertainty=f"{RESULTS}/uncertainty.nc",
+    output:
+        [f"{UNCERTAINTY_DIR}/{name}" for name in UNCERTAINTY_TABLES],
+    log:
+        f"{RESULTS}/logs/uncertainty_tables.log",
+    run:
+        write_report_tables(
+            _uncertainty.report_tables(load_dataset(input.uncertainty), uncertainty_section().get("claims") or {}),
+            output,
+            log,
+        )
+
+
 rule uncertainty:
     """The sensitivity report: bands, first-order and total indices per dataset and fluence band, claims."""
     input:
         notebook="workflow/notebooks/uncertainty.ipynb",
         uncertainty=f"{RESULTS}/uncertainty.nc",
+        tables=[f"{UNCERTAINTY_DIR}/{name}" for name in UNCERTAINTY_TABLES],
     output:
         html=report(
             f"{REPORTS}/uncertainty.html",
@@ -70,7 +87,6 @@ rule uncertainty:
             report(f"{UNCERTAINTY_DIR}/{name}.png", caption="../report/uncertainty.rst", category="Uncertainty")
             for name in UNCERTAINTY_PNGS
         ],
-        tables=[f"{UNCERTAINTY_DIR}/{name}" for name in UNCERTAINTY_TABLES],
     log:
         f"{RESULTS}/logs/figures/uncertainty.log",
     conda:
@@ -79,7 +95,6 @@ rule uncertainty:
         nb=lambda wc, input, output: json.dumps(
             {
                 "uncertainty_path": _abs(input.uncertainty),
-                "claims": uncertainty_section().get("claims") or {},
                 "output_dir": _abs(UNCERTAINTY_DIR),
             }
         ),

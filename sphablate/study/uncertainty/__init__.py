@@ -48,7 +48,15 @@ Modules: :mod:`.inputs` (the inputs as data), :mod:`.plan` (design, conditions, 
 one job), :mod:`.collect` (``uncertainty.nc``, the claims across the band, the report's tables).
 """
 
-from .collect import QUANTILES, band_table, claims_across_band, collect_uncertainty, input_ranking, sobol_table
+from .collect import (
+    QUANTILES,
+    band_table,
+    claims_across_band,
+    collect_uncertainty,
+    input_ranking,
+    report_tables,
+    sobol_table,
+)
 from .inputs import DISTRIBUTIONS, MATERIAL, Input, parse_inputs
 from .jobs import RUN_OUTPUTS, c8_observables, run_job
 from .plan import (
@@ -67,5 +75,5 @@ from .plan import (
 
 __all__ = ["BAND", "DISTRIBUTIONS", "MATERIAL", "NOMINAL", "QUANTILES", "RUN_OUTPUTS", "SALTELLI", "Condition",
            "Input", "Job", "UncertaintyPlan", "band_table", "c8_observables", "claims_across_band",
-           "collect_uncertainty", "input_ranking", "job_params", "make_uncertainty_plan", "parse_inputs", "run_job",
-           "run_scene", "sample_overrides", "sample_scene", "sobol_table"]
+           "collect_uncertainty", "input_ranking", "job_params", "make_uncertainty_plan", "parse_inputs",
+           "report_tables", "run_job", "run_scene", "sample_overrides", "sample_scene", "sobol_table"]

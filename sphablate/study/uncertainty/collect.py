@@ -311,3 +311,11 @@ def input_ranking(unc):
     table = pd.DataFrame(rows).sort_values("mean_total_index", ascending=False, na_position="last")
     table.insert(1, "rank", np.arange(1, len(table) + 1))
     return table.reset_index(drop=True)
+
+
+def report_tables(unc, claim_overrides: dict | None = None) -> dict:
+    """The uncertainty report's tables by file name (``workflow/rules/uncertainty.smk`` writes them, the notebook
+    shows them): ``bands.csv`` (:func:`band_table`), ``sobol_indices.csv`` (:func:`sobol_table`), ``ranking.csv``
+    (:func:`input_ranking`) and ``claims.json`` (:func:`claims_across_band`)."""
+    return {"bands.csv": band_table(unc), "sobol_indices.csv": sobol_table(unc), "ranking.csv": input_ranking(unc),
+            "claims.json": claims_across_band(unc, claim_overrides)}
