@@ -40,15 +40,7 @@ rule ablation_tables:
     log:
         f"{RESULTS}/logs/ablation_tables.log",
     run:
-        write_report_tables(
-            _ablation.report_tables(
-                load_dataset(input.depths),
-                ablation_section().get("sensitivity") or {},
-                ablation_section().get("claims") or {},
-            ),
-            output,
-            log,
-        )
+        write_report_tables("ablation", input, output, log)
 
 
 rule ablation_study:

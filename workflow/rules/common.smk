@@ -79,10 +79,20 @@ def write_metrics(input, output, log):
         out.write(table.to_string(index=False) + "\n")
 
 
-def write_report_tables(tables, output, log):
-    """A report's tables (file name -> table, see sphablate.io.write_tables) into the directory of ``output``; the
-    notebooks only show them. The log lists what was written."""
-    written = write_tables(tables, os.path.dirname(output[0]))
+def _report_tables(name, input):
+    """The tables of report ``name`` (file name -> table) from the job's input."""
+    if name == "ablation":
+        section = ablation_section()
+        return _ablation.report_tables(
+            load_dataset(input.depths), section.get("sensitivity") or {}, section.get("claims") or {}
+        )
+    return _uncertainty.report_tables(load_dataset(input.uncertainty), uncertainty_section().get("claims") or {})
+
+
+def write_report_tables(name, input, output, log):
+    """The tables of report ``name`` (ablation, uncertainty; see sphablate.io.write_tables) into the directory of
+    ``output``; the notebooks only show them. The log lists what was written."""
+    written = write_tables(_report_tables(name, input), os.path.dirname(output[0]))
     with open(log[0], "w") as out:
         out.write("\n".join(str(path) for path in written) + "\n")
 

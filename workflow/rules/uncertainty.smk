@@ -63,11 +63,7 @@ rule uncertainty_tables:
     log:
         f"{RESULTS}/logs/uncertainty_tables.log",
     run:
-        write_report_tables(
-            _uncertainty.report_tables(load_dataset(input.uncertainty), uncertainty_section().get("claims") or {}),
-            output,
-            log,
-        )
+        write_report_tables("uncertainty", input, output, log)
 
 
 rule uncertainty:
