@@ -112,3 +112,10 @@ def test_position_divergence_reads_the_stencil_it_names(make_scene):
     qx, qy, qz = quarter.lattice.shape
     for ix, iy, iz in [(0, 0, 0), (qx - 1, 0, 1), (0, qy - 1, 2), (qx - 2, qy - 1, 0), (1, 2, qz // 2)]:
         assert divergence(quarter, ix, iy, iz) == pytest.approx(divergence(full, ix + ox, iy + oy, iz), rel=1e-12)
+
+
+def test_step_config_groups_name_every_field_once():
+    from sphablate.solver.step import STEP_CONFIG_GROUPS, StepConfig
+
+    names = [name for group in STEP_CONFIG_GROUPS.values() for name in group]
+    assert sorted(names) == sorted(StepConfig._fields) and len(set(names)) == len(names)

@@ -17,7 +17,7 @@ from ..physics import beam, plume
 from ..physics.laser import train_intensity
 from . import diagnostics, output, reduction, resources, state, sweep
 from .lattice import ACTIVE, EJECTED, Lattice
-from .step import OK, StepConfig, advance, update_properties
+from .step import OK, advance, step_config, update_properties
 
 STEPS_PER_CALL = 500  # steps between progress reports
 #: most particles of a column that share the laser energy with laser_absorption: beer_lambert (at
@@ -42,7 +42,7 @@ class Run:
 
     The kernels' bundles (:mod:`.state`), built once: ``particles``, ``fields``, ``stencil``,
     ``columns``, ``padded`` (the sweep's arrays), ``partials``, ``clock``, ``audit``; with
-    ``cfg`` (:class:`.step.StepConfig`) and ``sweep`` (:class:`.sweep.SweepPlan`).
+    ``cfg`` (:class:`.step.StepConfig`, :func:`.step.step_config`) and ``sweep`` (:class:`.sweep.SweepPlan`).
     """
 
     def __init__(self, scene, check_memory=True, auto=None):
@@ -51,7 +51,7 @@ class Run:
         self.requested_scene = scene
         scene, self.spacing_choice = scene.resolved()
         self.scene = scene
-        dom, las, phy, num = scene.domain, scene.laser, scene.physics, scene.numerics
+        dom, las, phy = scene.domain, scene.laser, scene.physics
         self.material = scene.material()
         mat = self.material
         self.wavelength = las.wavelength_nm * 1e-9
@@ -74,31 +74,8 @@ class Run:
         if check_memory:
             resources.check_memory(lat.n_particles, lat.padded_layout[4], len(scene.output.snapshot_times_ns))
         self.sweep = sweep.plan(lat)
-        rho0 = float(mat.density(300.0))
+        self.cfg = step_config(scene, lat, mat, self.solid_reflectivity, droplet_absorption)
         nx, ny, nz = lat.shape
-        self.cfg = StepConfig(
-            nx=nx, ny=ny, nz=nz, dimension=lat.dimension, boundary_layers=lat.boundary_layers,
-            wavelength=self.wavelength, solid_reflectivity=self.solid_reflectivity,
-            fluence=scene.peak_fluence_J_m2, duration=las.pulse_duration_ns * 1e-9,
-            fresnel=phy.fresnel_reflectivity, evaporation=phy.evaporation,
-            phase_explosion=phy.phase_explosion, heat_loss=phy.heat_loss,
-            lattice_density=phy.density_in_conduction == "lattice",
-            voxel=num.surface_detection == "voxel",
-            max_dt=num.max_time_step_s, max_dT=num.max_temperature_change_K,
-            max_mass_fraction=num.max_mass_loss_fraction, rho0=rho0, m0=rho0 * lat.spacing**3,
-            measure=lat.particle_measure, area=lat.column_area, divergence_threshold=0.8 * lat.dimension,
-            interval_pairs=phy.dielectric_transition and phy.dielectric_transition_pairs == "interval",
-            beer_lambert=num.laser_absorption == "beer_lambert", mirror_surface=num.free_surface == "mirror",
-            spacing=lat.spacing, extrapolated_surface=num.surface_temperature == "extrapolated",
-            pulses=las.pulses, period=scene.pulse_period_s,
-            max_dt_dark=num.max_time_step_between_pulses_s or num.max_time_step_s,
-            plume_shielding=phy.plume_shielding, droplet_absorption=droplet_absorption,
-            double_reflection_fraction=scene.double_reflection_fraction,
-            held_front=num.phase_explosion_front == "held",
-            serial=True,
-        )
-        # with a d-dimensional measure the particle mass is per unit of the missing lateral extent
-        self.cfg = self.cfg._replace(m0=rho0 * lat.particle_measure)
         self.particles = state.new_particles(lat.initial_state)
         self.fields = state.new_fields(lat.n_particles)
         offsets, G, r = lat.stencil

@@ -63,18 +63,55 @@ from ..physics.thermo import conductivity, density, heat_capacity, metal_conduct
 from .lattice import ACTIVE, BOUNDARY, EJECTED, EVAPORATED
 from .sweep import conduction, copy_mirror_ghosts, diffusion_may_limit
 
-#: Scalars and switches of one run, SI units.
-StepConfig = namedtuple(
-    "StepConfig",
-    [
-        "nx", "ny", "nz", "dimension", "boundary_layers", "wavelength", "solid_reflectivity", "fluence",
-        "duration", "fresnel", "evaporation", "phase_explosion", "heat_loss", "lattice_density", "voxel",
-        "max_dt", "max_dT", "max_mass_fraction", "rho0", "m0", "measure", "area", "divergence_threshold",
-        "interval_pairs", "beer_lambert", "mirror_surface", "spacing", "extrapolated_surface", "pulses", "period",
-        "max_dt_dark", "plume_shielding", "droplet_absorption", "double_reflection_fraction", "held_front",
-        "serial",
-    ],
-)
+#: The fields of :class:`StepConfig` by what they describe (SI units). The kernels take one flat tuple: numba's
+#: parallel regions refuse a tuple of tuples ("scalar type ... given for non scalar argument") and a tuple built in
+#: their body, so the bundles are these groups, filled in one place (:func:`step_config`).
+STEP_CONFIG_GROUPS = {
+    # particles per axis, dimension, sink layers, spacing dx [m], the particle's measure dx^d [m^d] and its column's
+    # area [m^(d-1)], the surface-detection threshold of Eq. 13, the 300 K density [kg/m3], the particle mass [kg]
+    "geometry": ("nx", "ny", "nz", "dimension", "boundary_layers", "spacing", "measure", "area",
+                 "divergence_threshold", "rho0", "m0"),
+    # wavelength [m], solid reflectivity [1], peak fluence F0 [J/m2], duration tau [s], pulses N and their period
+    # 1/f [s], the droplets' mass absorption [m2/kg] (plume shielding; 0 without), the share of the light the
+    # roughness reflects twice [1]
+    "laser": ("wavelength", "solid_reflectivity", "fluence", "duration", "pulses", "period", "droplet_absorption",
+              "double_reflection_fraction"),
+    # the physics and numerics switches, and serial: plain loops instead of parallel regions (one thread)
+    "switches": ("fresnel", "evaporation", "phase_explosion", "heat_loss", "lattice_density", "voxel",
+                 "interval_pairs", "beer_lambert", "mirror_surface", "extrapolated_surface", "plume_shielding",
+                 "held_front", "serial"),
+    # the largest step [s] in a pulse and between pulses, temperature change [K] and mass fraction [1] per step
+    "limits": ("max_dt", "max_dT", "max_mass_fraction", "max_dt_dark"),
+}
+#: Everything the kernels read of one run (:data:`STEP_CONFIG_GROUPS`), built by :func:`step_config`.
+StepConfig = namedtuple("StepConfig", [name for group in STEP_CONFIG_GROUPS.values() for name in group])
+
+
+def step_config(scene, lattice, material, solid_reflectivity, droplet_absorption, serial=True):
+    """The :class:`StepConfig` of a scene (resolved: :meth:`sphablate.scene.Scene.resolved`) on its lattice
+    (:class:`~.lattice.Lattice`) with its material, solid reflectivity [1] and droplet absorption [m2/kg]."""
+    las, phy, num = scene.laser, scene.physics, scene.numerics
+    rho0 = float(material.density(300.0))
+    nx, ny, nz = lattice.shape
+    geometry = dict(nx=nx, ny=ny, nz=nz, dimension=lattice.dimension, boundary_layers=lattice.boundary_layers,
+                    spacing=lattice.spacing, measure=lattice.particle_measure, area=lattice.column_area,
+                    divergence_threshold=0.8 * lattice.dimension, rho0=rho0, m0=rho0 * lattice.particle_measure)
+    laser = dict(wavelength=las.wavelength_nm * 1e-9, solid_reflectivity=solid_reflectivity,
+                 fluence=scene.peak_fluence_J_m2, duration=las.pulse_duration_ns * 1e-9, pulses=las.pulses,
+                 period=scene.pulse_period_s, droplet_absorption=droplet_absorption,
+                 double_reflection_fraction=scene.double_reflection_fraction)
+    switches = dict(
+        fresnel=phy.fresnel_reflectivity, evaporation=phy.evaporation, phase_explosion=phy.phase_explosion,
+        heat_loss=phy.heat_loss, lattice_density=phy.density_in_conduction == "lattice",
+        voxel=num.surface_detection == "voxel",
+        interval_pairs=phy.dielectric_transition and phy.dielectric_transition_pairs == "interval",
+        beer_lambert=num.laser_absorption == "beer_lambert", mirror_surface=num.free_surface == "mirror",
+        extrapolated_surface=num.surface_temperature == "extrapolated", plume_shielding=phy.plume_shielding,
+        held_front=num.phase_explosion_front == "held", serial=serial)
+    limits = dict(max_dt=num.max_time_step_s, max_dT=num.max_temperature_change_K,
+                  max_mass_fraction=num.max_mass_loss_fraction,
+                  max_dt_dark=num.max_time_step_between_pulses_s or num.max_time_step_s)
+    return StepConfig(**geometry, **laser, **switches, **limits)
 
 #: enthalpy [J/kg] below which a particle counts as untouched (~1e-9 K): layers
 #: deeper than the last one holding a warmer particle, plus the stencil reach, are not swept
