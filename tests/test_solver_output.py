@@ -142,3 +142,24 @@ def test_a_complete_write_removes_what_a_killed_write_left(tmp_path):
     other.write_bytes(b"another writer")
     write_netcdf_atomic(xr.Dataset({"x": ("t", np.arange(3.0))}), path)
     assert path.exists() and not stale.exists() and other.exists()
+
+
+def test_every_variable_of_a_run_is_declared_with_when_it_is_there():
+    """solver.output.VARIABLES names every data variable, its units and long name, and the switch it comes with."""
+    from sphablate.solver.output import AUDIT_TERMS, VARIABLES
+
+    def declared(*when):
+        return {name for name, (*_, w) in VARIABLES.items() if w in ("always", *when)} | set(AUDIT_TERMS)
+
+    base = {"laser": {"pulse_duration_ns": 0.5, "fluence_J_cm2": 5.0}, "domain": {"dimension": 1, "size_um": [4.0]}}
+    plain = simulate(Scene.from_dict(base))
+    assert set(plain.data_vars) == declared()
+    shielded = simulate(Scene.from_dict(base).with_updates({"physics.plume_shielding": True,
+                                                            "output.snapshot_times_ns": [0.5]}))
+    assert set(shielded.data_vars) == declared("plume_shielding", "snapshots")
+    train = simulate(Scene.from_dict(base).with_updates({"laser.pulses": 2, "laser.repetition_rate_kHz": 1e5}))
+    assert set(train.data_vars) == declared("train")
+    for ds in (plain, shielded, train):
+        for name, variable in ds.data_vars.items():
+            if name in VARIABLES:
+                assert variable.attrs["units"] == VARIABLES[name][1] and variable.dims == VARIABLES[name][0], name
