@@ -299,15 +299,15 @@ def _cmd_study_summary(args: argparse.Namespace) -> int:
 def _add_study_commands(commands) -> None:
     """The ``study`` subcommand group: ``study summary``."""
     study = commands.add_parser(
-        "study", help="what the workflow's studies are (runs, batches, jobs)",
+        "study", help="what the workflow's studies are (runs, jobs)",
         description="The validation study of the workflow (Snakefile, config/).",
         formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = study.add_subparsers(dest="study_command", required=True, metavar="STUDY_COMMAND")
     summary = sub.add_parser(
-        "summary", help="count the runs, simulate batches and jobs of every target without simulating",
+        "summary", help="count the runs and jobs of every target without simulating",
         description="Expand the study config (config/config.yaml with the --configfile overlays merged over it, as "
-                    "snakemake merges them) into its plans and print, per target, its runs (by kind), the simulate "
-                    "batches that hold them, the uncertainty design and, from a Snakemake dry run of each target "
+                    "snakemake merges them) into its plans and print, per target, its runs (by kind; each one simulate "
+                    "job), the uncertainty design and, from a Snakemake dry run of each target "
                     "(--forceall: as from empty results; nothing is run), its jobs.",
         epilog="examples:\n"
                "  sphablate study summary                      # the paper study\n"

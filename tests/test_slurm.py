@@ -156,8 +156,7 @@ def test_small_study_through_slurm_equals_local(slurm, tmp_path, capsys):
     import xarray as xr
 
     from sphablate.study import make_plan, run_mem_mb
-    from sphablate.study.plan import batches
-    from sphablate.study.resources import batch_runtime_min
+    from sphablate.study.resources import job_requests
 
     local_dir = _workflow_copy(tmp_path / "local")
     slurm_dir = _workflow_copy(tmp_path / "slurm")
@@ -175,15 +174,16 @@ def test_small_study_through_slurm_equals_local(slurm, tmp_path, capsys):
     simulate = [job for job in jobs if job["comment"].startswith("rule_simulate")]
     config = load_config(*CONFIGS, root=slurm_dir)
     plan = make_plan(config, basedir=slurm_dir)
-    assert sum(len(b.runs) for b in batches([plan], config["run_batches"])) == N_RUNS
-    expected = batches([plan], config["run_batches"])
-    assert len(simulate) == len(expected), [job["comment"] for job in jobs]
+    assert len(plan.runs) == N_RUNS
+    assert len(simulate) == N_RUNS, [job["comment"] for job in jobs]  # one SLURM job per run
     assert any(job["comment"].startswith("rule_depths") for job in jobs)
     evolution = [job for job in simulate if "_evolution_" in job["comment"]]
     assert len(evolution) == 1, simulate
     assert evolution[0]["cpus"] == "2"  # 3D run: 2 numba threads = 2 CPUs per task
     assert evolution[0]["mem"] == f"{run_mem_mb(plan.evolution.scene)}M"
-    assert evolution[0]["limit"] == f"{batch_runtime_min(next(b for b in expected if b.variant == 'evolution'), 2)}:00"
+    threads = {int(key[0]): value for key, value in config["threads"].items()}
+    requests = job_requests(plan.evolution, threads, config["particles_per_thread"])
+    assert evolution[0]["limit"] == f"{requests['runtime']}:00"
     assert all(job["cpus"] == "1" for job in simulate if job not in evolution)
 
     # the same numbers as the local run

@@ -8,7 +8,7 @@ import pytest
 
 from sphablate import cli
 from sphablate.study.config import load_config
-from sphablate.study.summary import count_jobs, summarise
+from sphablate.study.summary import count_jobs, is_uncertainty_part, summarise
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -18,14 +18,13 @@ def paper():
     return summarise(load_config(root=REPO), REPO)
 
 
-def test_the_batches_the_summary_counts_are_the_simulate_jobs_of_the_dry_run():
-    """Quick study, default and uncertainty targets: the plan's batch and part counts are Snakemake's."""
+def test_the_runs_the_summary_counts_are_the_simulate_jobs_of_the_dry_run():
+    """Quick study, default and uncertainty targets: the plan's run and part counts are Snakemake's."""
     summary = summarise(load_config("config/quick.yaml", root=REPO), REPO)
     for name, target in (("main", "all"), ("uncertainty", "uncertainty")):
         jobs = count_jobs(target, ["config/quick.yaml"], REPO)
-        simulate = sum(n for rule, n in jobs.items() if rule.startswith("simulate_"))
-        parts = sum(n for rule, n in jobs.items() if rule.startswith("uncertainty_") and rule != "uncertainty_collect")
-        assert simulate == summary["plans"][name]["batches"], (target, jobs)
+        parts = sum(n for rule, n in jobs.items() if is_uncertainty_part(rule))
+        assert jobs["simulate"] == summary["plans"][name]["runs"], (target, jobs)
         assert parts == summary["plans"]["uncertainty"]["jobs"], (target, jobs)
 
 
@@ -33,17 +32,18 @@ def test_the_readme_quotes_the_paper_study_as_the_summary_counts_it(paper):
     readme = " ".join((REPO / "README.md").read_text().split())
     main, unc = paper["plans"]["main"], paper["plans"]["uncertainty"]
     jobs = count_jobs("all", [], REPO)
-    groups = {"simulate": sum(n for r, n in jobs.items() if r.startswith("simulate_")),
-              "parts": sum(n for r, n in jobs.items() if r.startswith("uncertainty_") and r != "uncertainty_collect")}
+    groups = {"simulate": jobs["simulate"],
+              "parts": sum(n for r, n in jobs.items() if is_uncertainty_part(r))}
     other = jobs["total"] - groups["simulate"] - groups["parts"]
     plan_kinds = paper["plans"]["main"]["plan_kinds"]
     for phrase in (f"The paper study is {jobs['total']} jobs",
                    f"{plan_kinds['predictions']} predictions",
                    f"{plan_kinds['reading paper_box']} runs of the `paper_box` reading",
                    f"the {main['plan_runs']} runs of its plan",
-                   f"{groups['simulate']} simulate batches",
+                   f"{groups['simulate']} simulate jobs (one per run)",
                    f"{unc['column_runs']:,} uncertainty column runs ({unc['design_rows']} input sets x "
                    f"{unc['fluence_pairs']} fluences) in {unc['jobs']} jobs",
+                   f"the {main['runs'] - main['plan_runs']} nominal predictions of the uncertainty band",
                    f"{other} collection and figure jobs"):
         assert phrase in readme, phrase
 
@@ -71,7 +71,7 @@ def test_the_summary_command_prints_text_or_json(capsys):
     assert summary["study"] == "quick" and summary["plans"]["uncertainty"]["column_runs"] == 720
     assert cli.main(["study", "summary", "--configfile", "config/quick.yaml", "--no-jobs"]) == 0
     text = capsys.readouterr().out
-    assert re.search(r"design rows: 45 \(16 band, 1 nominal, 28 saltelli\) x 16 .* = 720 column runs in 9 jobs", text)
+    assert re.search(r"design rows: 45 \(16 band, 1 nominal, 28 saltelli\) x 16 .* = 720 column runs in 16 jobs", text)
 
 
 def test_a_bad_overlay_is_refused_with_its_key(tmp_path, capsys):

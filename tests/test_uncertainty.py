@@ -149,8 +149,10 @@ def test_the_paper_plan_has_128_band_samples_per_dataset_at_the_nominal_predicti
         # every fluence's nominal is the study's full prediction, a run of the plan (shared with the main study)
         assert [plan.runs[key].kind for key in cond.predictions] == ["prediction"] * len(cond.fluences)
         assert all(plan.runs[key].variant == "full" for key in cond.predictions)
-        rows = sorted(s for job in plan.jobs if job.condition == cond.name for s in job.samples)
-        assert rows == list(range(len(plan.design)))  # every design row once per condition
+        for fluence in cond.fluences:
+            rows = sorted(s for job in plan.jobs if (job.condition, job.fluence) == (cond.name, fluence)
+                          for s in job.samples)
+            assert rows == list(range(len(plan.design)))  # every design row once per (condition, fluence)
     assert {12.9, 17.4} <= set(plan.conditions["1064nm_35ns"].fluences)
 
 
@@ -257,3 +259,16 @@ def test_claims_are_counted_over_the_band_samples():
     cooler["peak_surface_temperature"][:] = 0.81 * 6700  # peaks 0.01 Tc above 0.8 Tc: cannot tell
     assert uq.claims_across_band(cooler)["C8"]["undecided"] == 4
     assert result["C5"]["undecided"] == 4  # no 35 ns dataset
+
+
+def test_a_fluence_added_beside_a_job_leaves_the_job_as_it_was():
+    """A part is its (condition, fluence, samples): a new fluence (a digitised point, a new card) adds parts and
+    changes neither the params nor the path of any other, so Snakemake re-runs none of them."""
+    config = _config()
+    before = uq.make_uncertainty_plan(config, basedir=REPO)
+    config["uncertainty"]["extra_fluences"]["lutey2013_1064nm_0p5ns"].append(7.0)
+    after = uq.make_uncertainty_plan(config, basedir=REPO)
+    old = {job.path("r"): uq.job_params(before, job) for job in before.jobs}
+    new = {job.path("r"): uq.job_params(after, job) for job in after.jobs}
+    assert set(old) < set(new) and all(new[path] == params for path, params in old.items())
+    assert {path for path in set(new) - set(old)} == {j.path("r") for j in after.jobs if j.fluence == 7.0}

@@ -22,7 +22,7 @@ from sphablate import datasets
 from sphablate.io import load_dataset
 from sphablate.study import EVOLUTION, StudyError, condition_id, fluence_grid, fluence_tag, make_plan, parse_fluence_tag
 from sphablate.study.config import load_config
-from sphablate.study.plan import batches
+from sphablate.study.summary import is_uncertainty_part
 from sphablate.study.uncertainty import make_uncertainty_plan
 
 REPO = Path(__file__).resolve().parents[1]
@@ -178,33 +178,20 @@ def test_dry_run_of_the_paper_study_lists_every_job(tmp_path):
     work = copy_workflow(tmp_path)
     out = snakemake("-n", "--cores", "2", cwd=work)
     assert out.returncode == 0, out.stderr + out.stdout
+    assert "Shell command: None" not in out.stdout + out.stderr  # the profiles print no shell command of scripts
     counts = job_counts(out.stdout)
     # the 73 runs (40 predictions, 32 paper-box readings, the evolution run) and the uncertainty study's nominal
-    # predictions at its own fluences in batches of one (condition, variant), one simulate_<batch> job each; the
-    # uncertainty study's jobs; then the tables and figures
+    # predictions at its own fluences, one simulate job each; the uncertainty study's jobs; then the tables and figures
     config = paper_config()
     plan = make_plan(config, REPO)
     uncertainty = make_uncertainty_plan(config, plan, REPO)
-    jobs = [b for b in _study_batches(config, plan) if any(r.key in plan.runs or r.key in uncertainty.runs
-                                                              for r in b.runs)]
-    assert sum(len(b.runs) for b in batches([plan], 2)) == 73
-    assert {rule: n for rule, n in counts.items() if rule.startswith("simulate_")} == \
-        {f"simulate_{b.name}": 1 for b in jobs}
-    parts = {rule: n for rule, n in counts.items() if rule.startswith("uncertainty_") and rule != "uncertainty_collect"}
+    assert len(plan.runs) == 73
+    assert counts["simulate"] == len(set(plan.runs) | set(uncertainty.runs))
+    parts = {rule: n for rule, n in counts.items() if is_uncertainty_part(rule)}
     assert parts == {f"uncertainty_{job.name}": 1 for job in uncertainty.jobs}
     assert counts["depth_figure"] == 4 and counts["optics_figure"] == 2 and counts["evolution_figure"] == 2
     assert counts["depths"] == counts["metrics"] == counts["optics"] == counts["all"] == 1
     assert counts["uncertainty_collect"] == 1
-
-
-def _study_batches(config, plan, basedir=REPO):
-    """The simulate jobs as workflow/rules/common.smk makes them: every plan's runs, the main study's first."""
-    from sphablate.study import ablation, crater, speed_accuracy, stability
-
-    plans = [plan, ablation.make_ablation_plan(config, plan, basedir), make_uncertainty_plan(config, plan, basedir),
-             speed_accuracy.make_speed_accuracy_plan(config, plan, basedir),
-             stability.make_stability_plan(config, plan, basedir), crater.make_crater_plan(config, plan, basedir)]
-    return batches(plans, int(config.get("run_batches", 2)))
 
 
 def copy_workflow(tmp_path):
@@ -223,21 +210,19 @@ def test_dry_run_picks_up_a_new_card(tmp_path):
     out = snakemake("-n", "--cores", "2", cwd=work)
     assert out.returncode == 0, out.stderr + out.stdout
     # the synthetic card (515 nm, 10 ns, 6-9 J/cm2) joins the 515nm_10ns condition with
-    # 8 fluences of its own (its measured 6 and 9 J/cm2 are the ends of its grid): the batches of
-    # 515nm_10ns/full and /paper_box grow (and the uncertainty study's nominal predictions of 515nm_10ns)
+    # 8 fluences of its own (its measured 6 and 9 J/cm2 are the ends of its grid): new runs of
+    # 515nm_10ns/full and /paper_box (and new uncertainty parts at those fluences), every other run as it was
     counts = job_counts(out.stdout)
     config = paper_config()
     plan = make_plan(config, work)
     uncertainty = make_uncertainty_plan(config, plan, work)
-    assert {rule for rule in counts if rule.startswith("simulate_")} == {
-        f"simulate_{b.name}" for b in _study_batches(config, plan, work)
-        if any(r.key in plan.runs or r.key in uncertainty.runs for r in b.runs)}
+    assert counts["simulate"] == len(set(plan.runs) | set(uncertainty.runs))
     before = make_plan(config, REPO)
+    assert all(plan.runs[key].scene == run.scene for key, run in before.runs.items())  # a run's identity is its own
     grown = {key[:2] for key in plan.runs} - {key[:2] for key in before.runs}
     assert not grown  # no new (condition, variant): the card's laser is one the study already runs
     assert {key[:2] for key in set(plan.runs) - set(before.runs)} == {("515nm_10ns", "full"),
                                                                       ("515nm_10ns", "paper_box")}
-    assert "simulate_515nm_10ns_full_0" in counts and "simulate_515nm_10ns_full_1" in counts
 
 
 @pytest.mark.slow
@@ -282,6 +267,24 @@ def test_synthetic_dataset_reaches_depths_and_metrics(tmp_path):
     # re-running is a no-op
     again = snakemake(*targets, "-n", "--cores", "2", "--configfile", "config/synthetic.yaml", cwd=work)
     assert again.returncode == 0 and "Nothing to be done" in again.stdout + again.stderr
+
+    # a second card at the same laser adds its own runs and rewrites no finished one (a run's identity is its own)
+    runs = work / "results" / "synthetic" / "runs"
+    finished = {path: path.stat().st_mtime_ns for path in runs.rglob("*.nc")}
+    second = f"{SYNTHETIC_ID}_b"
+    card = (SYNTHETIC / f"{SYNTHETIC_ID}.yaml").read_text().replace(SYNTHETIC_ID, second)
+    (work / "data" / "experimental" / f"{second}.yaml").write_text(
+        card.replace("fluence_range_J_cm2: [6.0, 9.0]", "fluence_range_J_cm2: [7.0, 8.0]"))
+    (work / "data" / "experimental" / f"{second}.csv").write_text(
+        "fluence_J_cm2,depth_um,depth_err_um,note\n7.0,0.1,,SYNTHETIC (not measured)\n")
+    config["datasets"] = {"select": [SYNTHETIC_ID, second]}
+    (work / "config" / "synthetic.yaml").write_text(yaml.safe_dump(config))
+    grown = snakemake(*targets, "--cores", "2", "--configfile", "config/synthetic.yaml", cwd=work)
+    assert grown.returncode == 0, grown.stderr[-3000:]
+    now = {path: path.stat().st_mtime_ns for path in runs.rglob("*.nc")}
+    assert {path for path in finished if now[path] != finished[path]} == set()
+    assert {path.name for path in set(now) - set(finished)} == {"F7p000.nc", "F8p000.nc"}
+    assert second in load_dataset(work / targets[0])["dataset"].values
 
 
 def test_a_schema_error_names_its_key_path():
@@ -336,5 +339,5 @@ def test_load_config_merges_as_snakemake_and_fills_the_schema_defaults():
     config = quick_config()
     assert _contains(config, expected)
     assert config["uncertainty"]["band_samples"] == 16 and config["uncertainty"]["conf_level"] == 0.95  # defaulted
-    assert config["crater"]["fluence_convention"] == "peak" and config["run_batches"] == 2
+    assert config["crater"]["fluence_convention"] == "peak" and config["particles_per_thread"] == 12000
     assert not _contains(config, {"crater": {"radii": 31}})  # the overlay's own value, not the default

@@ -13,8 +13,9 @@ cores: 2
 rerun-incomplete: true
 # Keep running independent runs when one fails; the failure is reported at the end.
 keep-going: true
-# Print the shell command of each job (it is also in the job's log file).
-printshellcmds: true
+# Do not print each job's shell command: most jobs run a script or Python (Snakemake would print "Shell command:
+# None" for each); the notebook jobs' commands are in workflow/rules/common.smk (NOTEBOOK_SHELL).
+printshellcmds: false
 # Only an input or output change, a params change (the resolved scene) or a changed script
 # re-runs a job; a reformatted Snakefile or touched notebook does not redo finished runs.
 rerun-triggers: [mtime, params, input, code]
@@ -22,7 +23,7 @@ rerun-triggers: [mtime, params, input, code]
 latency-wait: 30
 # Default resources of every job unless the rule sets its own. Locally they only limit jobs when
 # --resources caps them (e.g. --resources mem_mb=8000); simulate sets runtime and mem_mb per
-# scene (sphablate.study.run_runtime_min, run_mem_mb) and cpus_per_task = its threads.
+# run (sphablate.study.resources.job_requests) and cpus_per_task = its threads.
 default-resources:
   # memory per job [MB]
   mem_mb: 1000

@@ -12,8 +12,8 @@
 
 # Executor: submit each job with sbatch (this workflow declares no local rules).
 executor: slurm
-# At most this many jobs queued or running at once (the paper study has 85 jobs: 28 simulate batches,
-# 44 uncertainty parts and 13 collection and figure jobs; snakemake -n lists them).
+# At most this many jobs queued or running at once (the paper study has 150 jobs: 89 simulate jobs, one per run,
+# 48 uncertainty parts and 13 collection and figure jobs; sphablate study summary counts them).
 jobs: 50
 # Cores for local rules on the login node (none in this workflow).
 local-cores: 1
@@ -21,8 +21,9 @@ local-cores: 1
 rerun-incomplete: true
 # Keep running independent runs when one fails; the failure is reported at the end.
 keep-going: true
-# Print the shell command of each job (also in its log under results/<study>/logs/).
-printshellcmds: true
+# Do not print each job's shell command: most jobs run a script or Python (Snakemake would print "Shell command:
+# None" for each).
+printshellcmds: false
 # Only an input or output change, a params change or a changed script re-runs a job.
 rerun-triggers: [mtime, params, input, code]
 # Shared file systems show a compute node's output late: wait this long for it [s].

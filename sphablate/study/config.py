@@ -7,8 +7,8 @@ defaults. The schema is the one owner of the config's defaults: code reads ``con
 ``config.get("key", default)``.
 
 >>> config = load_config("config/quick.yaml")
->>> config["study"], config["run_batches"]
-('quick', 2)
+>>> config["study"], config["particles_per_thread"]
+('quick', 12000)
 """
 
 from __future__ import annotations

@@ -49,8 +49,8 @@ from sphablate.scene import Scene, SceneError
 from sphablate.schema import InputError, merge, undot
 
 __all__ = [
-    "EVOLUTION", "FLUENCE_DECIMALS", "PREDICTION", "READING", "Batch", "Plan", "Run", "RunSet", "StudyError",
-    "batches", "condition_id", "dataset_scene", "model_names",
+    "EVOLUTION", "FLUENCE_DECIMALS", "PREDICTION", "READING", "Plan", "Run", "RunSet", "StudyError",
+    "condition_id", "dataset_scene", "model_names",
     "fluence_grid", "fluence_tag", "make_plan", "parse_fluence_tag", "simulated_fluence",
 ]
 
@@ -254,60 +254,23 @@ class Plan:
         return [str(card.path) for card in self.cards.values()]
 
 
-@dataclass(frozen=True)
-class Batch:
-    """Runs that one workflow job simulates in one process (so the start-up is paid once).
-
-    The runs of a (condition, variant) are spread over a fixed number of batches by a hash of
-    their fluence tag (:func:`batches`): a new fluence (a newly digitised point, say) re-runs only
-    the batch it falls in.
-    """
-
-    condition: str
-    variant: str
-    index: int
-    runs: tuple
-
-    @property
-    def name(self) -> str:
-        """Identifier-safe name, e.g. ``515nm_10ns_full_1`` (rule ``simulate_<name>``)."""
-        return f"{self.condition}_{self.variant}_{self.index}".replace("-", "_")
-
-
-def batches(plans, per_group: int = 2) -> list[Batch]:
-    """The simulate jobs of the given plans: every run once, in ``per_group`` batches per (condition, variant).
-
-    A run belongs to the first plan that has it (so the main study, given first, never simulates
-    a run only a sub-study asks for) and is in batch ``crc32(tag) mod per_group`` of its plan's
-    (condition, variant); empty batches are dropped; a sub-study's batches are numbered after the
-    main study's. Plans that share a run (the ablation study and the main study) must agree on its scene.
+def study_runs(plans) -> dict:
+    """Run key -> run of every run of the given plans once: the first plan that has a run owns it (so the main
+    study, given first, never waits for a sub-study's). Each run is its own simulate job (rule ``simulate``), its
+    identity its key (condition, variant, fluence tag) and its scene: a run added beside it changes nothing of it.
 
     Raises
     ------
     StudyError
         Two plans with different scenes for one run path.
     """
-    import zlib
-
     runs: dict = {}
-    owner: dict = {}
-    for number, plan in enumerate(plans):
+    for plan in plans:
         for key, run in (plan.runs if plan is not None else {}).items():
             previous = runs.setdefault(key, run)
-            owner.setdefault(key, number)
             if previous.scene != run.scene or previous.kind != run.kind:
                 raise StudyError(f"run {run.path()} has two different scenes in the study's plans")
-    per_group = max(1, int(per_group))
-    groups: dict = {}
-    for key in sorted(runs):
-        run = runs[key]
-        index = owner[key] * per_group + zlib.crc32(run.tag.encode()) % per_group
-        groups.setdefault((run.condition, run.variant, index), []).append(run)
-    out = [Batch(c, v, k, tuple(group)) for (c, v, k), group in sorted(groups.items())]
-    names = [b.name for b in out]
-    if len(set(names)) != len(names):
-        raise StudyError(f"two batches share a name in {names} (variant names that differ only in - and _?)")
-    return out
+    return runs
 
 
 class RunSet:

@@ -1,6 +1,6 @@
 """The sub-studies of a study, in one place: each is a function from the config (and the main study's plan) to its
-plan, or None when the config has no section for it. The workflow (``workflow/rules/common.smk``), the simulate
-batches and ``sphablate study summary`` all build the plans here, so a new sub-study is registered once.
+plan, or None when the config has no section for it. The workflow (``workflow/rules/common.smk``), its simulate
+jobs and ``sphablate study summary`` all build the plans here, so a new sub-study is registered once.
 """
 
 from __future__ import annotations
@@ -10,17 +10,17 @@ from pathlib import Path
 from .ablation import collect_ablation, make_ablation_plan
 from .collect import collect_depths
 from .crater import collect_craters, make_crater_plan
-from .plan import batches, make_plan
+from .plan import make_plan, study_runs
 from .speed_accuracy import collect_speed_accuracy, make_speed_accuracy_plan
 from .stability import make_stability_plan, stability_table
 from .uncertainty import make_uncertainty_plan
 
-__all__ = ["COLLECTORS", "MAIN", "SUB_STUDIES", "make_plans", "study_batches"]
+__all__ = ["COLLECTORS", "MAIN", "SUB_STUDIES", "all_runs", "make_plans"]
 
 #: the main study's name among the plans (the default target: runs, depths.nc, metrics.csv, Figs 3-10)
 MAIN = "main"
-#: sub-study name -> the function that plans it, in the order their runs are batched (a run belongs to the first
-#: plan that has it: the main study, then these)
+#: sub-study name -> the function that plans it, in the order that decides who owns a shared run (the first plan
+#: that has it: the main study, then these)
 SUB_STUDIES = {
     "ablation": make_ablation_plan,
     "uncertainty": make_uncertainty_plan,
@@ -52,8 +52,8 @@ def make_plans(config: dict, basedir: str | Path = ".") -> dict:
     return plans
 
 
-def study_batches(plans: dict, config: dict) -> list:
-    """The simulate jobs of every plan (:func:`sphablate.study.plan.batches`, ``config["run_batches"]`` per
-    condition and variant)."""
-    return batches([plans[MAIN], *(plans[name] for name in SUB_STUDIES)], config["run_batches"])
+def all_runs(plans: dict) -> dict:
+    """Run key -> run of every plan, each once, the main study's first (:func:`sphablate.study.plan.study_runs`):
+    the simulate jobs."""
+    return study_runs([plans[MAIN], *(plans[name] for name in SUB_STUDIES)])
 

@@ -10,9 +10,9 @@ import math
 
 from sphablate.scene import Scene
 
-__all__ = ["DIFFUSIVITY_BOUND", "EXTRA_STEPS", "JOB_WRAPPER_MB", "PARTICLES_PER_THREAD", "batch_mem_mb",
-           "batch_runtime_min", "batch_threads", "repeated_runtime_min", "run_mem_mb", "run_particles",
-           "run_runtime_min", "run_scenes", "run_steps", "run_threads", "simulated_particles"]
+__all__ = ["DIFFUSIVITY_BOUND", "EXTRA_STEPS", "JOB_WRAPPER_MB", "PARTICLES_PER_THREAD", "job_requests",
+           "repeated_runtime_min", "run_mem_mb", "run_particles", "run_runtime_min", "run_scenes", "run_steps",
+           "run_threads", "simulated_particles"]
 
 #: two Snakemake processes wrap each job on a cluster (batch script and job step) [MB]
 JOB_WRAPPER_MB = 500
@@ -131,24 +131,15 @@ def _limit_min(seconds: float) -> int:
     return max(10, int(math.ceil(1.5 * seconds / 60)))
 
 
-def _batch_scenes(batch) -> list[dict]:
-    return [scene for run in batch.runs for scene in run_scenes(run)]
-
-
-def batch_threads(batch, max_threads: dict, particles_per_thread: int = PARTICLES_PER_THREAD) -> int:
-    """numba threads of a batch job: the most any of its runs gets (:func:`run_threads`)."""
-    return max(run_threads(scene, max_threads, particles_per_thread) for scene in _batch_scenes(batch))
-
-
-def batch_mem_mb(batch) -> int:
-    """Memory [MB] of a batch job: its largest run's (:func:`run_mem_mb`); the runs go one after the other."""
-    return max(run_mem_mb(scene) for scene in _batch_scenes(batch))
-
-
-def batch_runtime_min(batch, threads: int = 1) -> int:
-    """Wall-time limit [min] of a batch job: as :func:`run_runtime_min`, with the start-up paid once and
-    the runs' estimated solver times summed (every spacing of a prediction)."""
-    return _limit_min(RUN_FIXED_SECONDS + sum(_work_seconds(scene, threads) for scene in _batch_scenes(batch)))
+def job_requests(run, max_threads: dict, particles_per_thread: int = PARTICLES_PER_THREAD) -> dict:
+    """What the simulate job of a study run (:class:`sphablate.study.plan.Run`) asks for: ``threads`` (the most
+    any of its scenes gets, :func:`run_threads`), ``runtime`` [min] (as :func:`run_runtime_min`, the start-up paid
+    once for every scene of a prediction's refinement) and ``mem_mb`` (its largest scene's, :func:`run_mem_mb`: the
+    scenes run one after the other)."""
+    scenes = run_scenes(run)
+    threads = max(run_threads(scene, max_threads, particles_per_thread) for scene in scenes)
+    return {"threads": threads, "mem_mb": max(run_mem_mb(scene) for scene in scenes),
+            "runtime": _limit_min(RUN_FIXED_SECONDS + sum(_work_seconds(scene, threads) for scene in scenes))}
 
 
 def repeated_runtime_min(scenes, repeats: int, threads: int = 1) -> int:

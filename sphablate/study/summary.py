@@ -1,6 +1,6 @@
-"""What a study is, counted from its plans without simulating: runs, simulate batches and uncertainty jobs per target,
-and (with Snakemake's dry run) the jobs of each target. ``sphablate study summary`` prints it; the counts the docs
-quote come from it (tests/test_summary.py).
+"""What a study is, counted from its plans without simulating: runs (one simulate job each) and uncertainty jobs
+per target, and (with Snakemake's dry run) the jobs of each target. ``sphablate study summary`` prints it; the
+counts the docs quote come from it (tests/test_summary.py).
 """
 
 from __future__ import annotations
@@ -12,9 +12,9 @@ from collections import Counter
 from pathlib import Path
 
 from .plan import EVOLUTION, PREDICTION
-from .registry import MAIN, SUB_STUDIES, make_plans, study_batches
+from .registry import MAIN, SUB_STUDIES, make_plans
 
-__all__ = ["TARGETS", "count_jobs", "format_summary", "summarise"]
+__all__ = ["TARGETS", "count_jobs", "format_summary", "is_uncertainty_part", "summarise"]
 
 #: the workflow's targets: the default (the main study and the uncertainty band its figures draw) and each
 #: sub-study's own
@@ -38,24 +38,21 @@ def _run_kinds(runs, readings) -> dict:
 
 def summarise(config: dict, basedir: str | Path = ".") -> dict:
     """Counts of a complete study config (:func:`sphablate.study.config.load_config`), per target: the runs it needs
-    (all, by kind, and those the main study does not have) and the simulate batches that hold them (a batch is
-    one job: it runs all its runs); for the uncertainty study its design rows, (laser, fluence) pairs, column runs
-    and jobs. The default target needs the main study's runs and the uncertainty band's nominal predictions."""
+    (all, by kind, and those the main study does not have), each one simulate job; for the uncertainty study its
+    design rows, (laser, fluence) pairs, column runs and jobs. The default target needs the main study's runs and
+    the uncertainty band's nominal predictions."""
     plans = make_plans(config, basedir)
-    batches = study_batches(plans, config)
     main_runs = set(plans[MAIN].runs)
     out = {"study": plans[MAIN].study, "plans": {}}
     for name in [MAIN, *SUB_STUDIES]:
         plan = plans[name]
         if plan is None:
             continue
-        needed = set(plan.runs)
+        needed = dict(plan.runs)
         if name == MAIN and plans["uncertainty"] is not None:
-            needed |= set(plans["uncertainty"].runs)
-        held = [b for b in batches if any(run.key in needed for run in b.runs)]
-        simulated = [run for b in held for run in b.runs]
-        entry = {"runs": len(needed), "own_runs": len(needed - main_runs), "batches": len(held),
-                 "batch_runs": len(simulated), "kinds": _run_kinds(simulated, config["readings"]),
+            needed |= plans["uncertainty"].runs
+        entry = {"runs": len(needed), "own_runs": len(set(needed) - main_runs),
+                 "kinds": _run_kinds(needed.values(), config["readings"]),
                  "plan_runs": len(plan.runs), "plan_kinds": _run_kinds(plan.runs.values(), config["readings"])}
         if name == "uncertainty":
             design = Counter(str(kind) for kind in plan.design)
@@ -91,10 +88,16 @@ def count_jobs(target: str, configfiles=(), cwd: str | Path = ".") -> dict:
     return jobs
 
 
+def is_uncertainty_part(rule: str) -> bool:
+    """Whether a rule is an uncertainty part (``uncertainty_<condition>_<F-tag>_<k>``, not the collection or the
+    report)."""
+    return re.fullmatch(r"uncertainty_\w+_F\d+p\d+_\d+", rule) is not None
+
+
 def _rule_group(rule: str) -> str:
-    if rule.startswith("simulate_"):
-        return "simulate batches"
-    if rule.startswith("uncertainty_") and rule != "uncertainty_collect":
+    if rule == "simulate":
+        return "simulate jobs"
+    if is_uncertainty_part(rule):
         return "uncertainty parts"
     return "collection and figures"
 
@@ -109,9 +112,7 @@ def format_summary(summary: dict, jobs: dict | None = None) -> str:
         own = f" ({entry['own_runs']} not in the main study's plan)" if entry["own_runs"] else ""
         plan_kinds = ", ".join(f"{n} {kind}" for kind, n in entry["plan_kinds"].items())
         lines.append(f"  runs of its plan: {entry['plan_runs']} = {plan_kinds}")
-        lines.append(f"  runs needed: {entry['runs']}{own}")
-        lines.append(f"  simulate batches holding them: {entry['batches']}, which run {entry['batch_runs']} runs = "
-                     f"{kinds}")
+        lines.append(f"  runs needed (one simulate job each): {entry['runs']}{own} = {kinds}")
         if name == "uncertainty":
             design = ", ".join(f"{n} {kind}" for kind, n in entry["design"].items())
             lines.append(f"  design rows: {entry['design_rows']} ({design}) x {entry['fluence_pairs']} (laser, "

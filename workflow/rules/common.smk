@@ -32,7 +32,7 @@ CRATER = PLANS["crater"]
 UNCERTAINTY = PLANS["uncertainty"]
 UNCERTAINTY_JOB_BY_NAME = {job.name: job for job in UNCERTAINTY.jobs} if UNCERTAINTY else {}
 # The simulate jobs: every run of every plan once, the main study's first (workflow/rules/simulate.smk).
-BATCHES = _registry.study_batches(PLANS, config)
+RUNS = _registry.all_runs(PLANS)
 STUDY = PLAN.study
 RESULTS = f"results/{STUDY}"
 REPORTS = f"reports/{STUDY}"
@@ -119,26 +119,21 @@ def ablation_section():
     return config["ablation"]
 
 
-BATCH_BY_NAME = {batch.name: batch for batch in BATCHES}
+def study_run(wildcards):
+    """The study run (sphablate.study.plan.Run) of a simulate job's wildcards."""
+    return RUNS[(wildcards.condition, wildcards.variant, wildcards.tag)]
 
 
 @functools.cache
-def batch_resources(name):
-    """threads (one per particles_per_thread simulated particles, at most config threads[dimension]),
-    runtime [min] and mem_mb of the batch job ``name`` (sphablate.study.resources), computed once and only
-    for the jobs of the DAG."""
-    batch = BATCH_BY_NAME[name]
-    threads = _resources.batch_threads(batch, THREADS, PARTICLES_PER_THREAD)
-    return {
-        "threads": threads,
-        "runtime": _resources.batch_runtime_min(batch, threads),
-        "mem_mb": _resources.batch_mem_mb(batch),
-    }
+def _run_requests(key):
+    return _resources.job_requests(RUNS[key], THREADS, PARTICLES_PER_THREAD)
 
 
-def batch_resource(name, key):
-    """A rule's callable for one of :func:`batch_resources` (evaluated when the job enters the DAG)."""
-    return lambda wildcards: batch_resources(name)[key]
+def run_request(name):
+    """A simulate job's ``threads``, ``runtime`` [min] or ``mem_mb`` (sphablate.study.resources.job_requests: one
+    numba thread per particles_per_thread simulated particles, at most config threads[dimension]), as the rule's
+    callable of the wildcards, computed once per run and only for the jobs of the DAG."""
+    return lambda wildcards: _run_requests((wildcards.condition, wildcards.variant, wildcards.tag))[name]
 
 
 def uncertainty_section():
@@ -153,28 +148,25 @@ def uncertainty_file():
     return [f"{RESULTS}/uncertainty.nc"] if UNCERTAINTY else []
 
 
-def _uncertainty_scenes(job):
-    """The nominal sample's scene at each fluence, as a column at 0.0125 um (the spacing is the nominal prediction's,
-    known only once it has run; the estimate takes the finest the 0.5 ns predictions need)."""
+def _uncertainty_scene(job):
+    """The nominal sample's scene at the job's fluence, as a column at 0.0125 um (the spacing is the nominal
+    prediction's, known only once it has run; the estimate takes the finest the 0.5 ns predictions need)."""
     from sphablate.prediction import prediction_scene
     from sphablate.scene import Scene
 
-    condition = UNCERTAINTY.conditions[job.condition]
-    return [
-        prediction_scene(Scene.from_dict(_uncertainty.sample_scene(UNCERTAINTY, job.condition, 0, f)), 0.0125).data
-        for f in condition.fluences
-    ]
+    nominal = _uncertainty.sample_scene(UNCERTAINTY, job.condition, 0, job.fluence)
+    return prediction_scene(Scene.from_dict(nominal), 0.0125).data
 
 
 @functools.cache
 def uncertainty_resources(name):
-    """runtime [min] (every fluence of the nominal scene, once per design row) and mem_mb (its largest run's:
-    1D columns, a few hundred MB) of the uncertainty job ``name``, computed once and only for the DAG's jobs."""
+    """runtime [min] (the nominal scene once per design row) and mem_mb (its run's: a 1D column, a few hundred MB)
+    of the uncertainty job ``name``, computed once and only for the DAG's jobs."""
     job = UNCERTAINTY_JOB_BY_NAME[name]
-    scenes = _uncertainty_scenes(job)
+    scene = _uncertainty_scene(job)
     return {
-        "runtime": _resources.repeated_runtime_min(scenes, len(job.samples)),
-        "mem_mb": max(_resources.run_mem_mb(scene) for scene in scenes),
+        "runtime": _resources.repeated_runtime_min([scene], len(job.samples)),
+        "mem_mb": _resources.run_mem_mb(scene),
     }
 
 

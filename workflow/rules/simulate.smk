@@ -1,39 +1,40 @@
-# The SPH runs: one job per batch of runs (sphablate.study.plan.batches), each a single process
-# that writes one scene file and one netCDF per run (a prediction of a variant, or a reading run as given) (so Python, numba and the cached kernels
-# start once per batch, not once per run). A batch holds runs of one (condition, variant);
-# the runs of a (condition, variant) are spread over `run_batches` batches by a hash of their
-# fluence tag, so a new fluence re-runs its own batch only. Rules are named simulate_<batch>.
+# The SPH runs: one job per run (rule simulate, wildcards condition/variant/tag: the run's key), which writes its
+# scene file and its netCDF: `sphablate predict` for a prediction (a variant), `sphablate run` for a reading run as
+# given. A run's identity is its key and its scene (params.scene) and nothing else: a dataset or fluence added
+# beside it adds jobs and re-runs none. On a cluster, `--groups simulate=runs --group-components runs=N` submits N
+# runs per job (docs/cluster.md).
 
-for _batch in BATCHES:
 
-    rule:
-        name:
-            f"simulate_{_batch.name}"
-        output:
-            runs=[run.path(RESULTS) for run in _batch.runs],
-            scenes=[run.scene_path(RESULTS) for run in _batch.runs],
-        log:
-            f"{RESULTS}/logs/runs/{_batch.condition}/{_batch.variant}/batch{_batch.index}.log",
-        benchmark:
-            f"{RESULTS}/benchmarks/{_batch.condition}/{_batch.variant}/batch{_batch.index}.tsv"
-        # one retry, in case a run still lost a race writing the shared numba cache
-        retries: 1
-        conda:
-            "../envs/sphablate.yaml"
-        threads: batch_resource(_batch.name, "threads")
-        # requested from the scheduler on a cluster (profiles/slurm, docs/cluster.md): runtime and
-        # memory estimated from the scenes, one CPU per numba thread
-        resources:
-            runtime=batch_resource(_batch.name, "runtime"),
-            mem_mb=batch_resource(_batch.name, "mem_mb"),
-            cpus_per_task=batch_resource(_batch.name, "threads"),
-        params:
-            # the resolved scenes: a change of config or card changes them and re-runs the batch
-            scenes=json.dumps({run.tag: run.scene for run in _batch.runs}, sort_keys=True),
-            # sphablate predict (a variant) or sphablate run (a reading): one kind per batch
-            kind=_batch.runs[0].kind,
-            cache=NUMBA_CACHE,
-            # compiles the kernels once per version of the sources, under a lock (see the script)
-            warmup="workflow/scripts/numba_warmup.sh",
-        script:
-            "../scripts/simulate.py"
+rule simulate:
+    output:
+        run=f"{RESULTS}/runs/{{condition}}/{{variant}}/{{tag}}.nc",
+        scene=f"{RESULTS}/scenes/{{condition}}/{{variant}}/{{tag}}.yaml",
+    log:
+        f"{RESULTS}/logs/runs/{{condition}}/{{variant}}/{{tag}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/runs/{{condition}}/{{variant}}/{{tag}}.tsv"
+    wildcard_constraints:
+        condition=r"[A-Za-z0-9_]+",
+        variant=r"[A-Za-z0-9][A-Za-z0-9_-]*",
+        tag=r"F\d+p\d+",
+    # one retry, in case a run still lost a race writing the shared numba cache
+    retries: 1
+    conda:
+        "../envs/sphablate.yaml"
+    threads: run_request("threads")
+    # requested from the scheduler on a cluster (profiles/slurm, docs/cluster.md): runtime and memory estimated
+    # from the scene, one CPU per numba thread
+    resources:
+        runtime=run_request("runtime"),
+        mem_mb=run_request("mem_mb"),
+        cpus_per_task=run_request("threads"),
+    params:
+        # the resolved scene: a change of config or card changes it and re-runs the run
+        scene=lambda wildcards: json.dumps(study_run(wildcards).scene, sort_keys=True),
+        # sphablate predict (a variant) or sphablate run (a reading)
+        kind=lambda wildcards: study_run(wildcards).kind,
+        cache=NUMBA_CACHE,
+        # compiles the kernels once per version of the sources (see the script)
+        warmup="workflow/scripts/numba_warmup.sh",
+    script:
+        "../scripts/simulate.py"

@@ -1,5 +1,6 @@
-# Input uncertainty (docs/uncertainty.md): config `uncertainty:` -> one job per part of each condition's
-# design (uncertainty_<condition>_<k>, every fluence of its samples in one process) ->
+# Input uncertainty (docs/uncertainty.md): config `uncertainty:` -> one job per part of each condition's design at
+# each fluence (uncertainty_<condition>_<F-tag>_<k>: its samples in one process; a fluence or dataset added beside
+# it adds parts and re-runs none) ->
 # results/<study>/uncertainty.nc -> reports/<study>/uncertainty.html (+ PNGs, CSV, claims.json).
 # With the section, Figs 7-10 draw the band and metrics.csv scores it (collect.smk, figures.smk).
 #   snakemake --cores 2 uncertainty
@@ -14,8 +15,8 @@ for _job in UNCERTAINTY.jobs if UNCERTAINTY else []:
         name:
             f"uncertainty_{_job.name}"
         input:
-            # the nominal predictions of the job's fluences: each sample runs at the spacing they converged at
-            predictions=UNCERTAINTY.prediction_paths(_job.condition, RESULTS),
+            # the nominal prediction at the job's fluence: each sample runs at the spacing it converged at
+            prediction=UNCERTAINTY.prediction_path(_job, RESULTS),
         output:
             _job.path(RESULTS),
         log:

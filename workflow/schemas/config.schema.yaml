@@ -258,11 +258,6 @@ properties:
     minimum: 1
     default: 12000
     description: "a run gets one numba thread per this many simulated particles (at most threads[dimension])"
-  run_batches:
-    type: integer
-    minimum: 1
-    default: 2
-    description: "simulate jobs per (condition, variant): its runs are spread over them by a hash of the fluence tag"
   crater:
     type: object
     description: "craters of an assumed Gaussian spot per dataset (snakemake crater; docs/solver.md)"

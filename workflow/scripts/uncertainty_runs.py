@@ -1,5 +1,5 @@
-"""An uncertainty_<condition>_<k> job: every fluence of its design rows in this one process -> one part file, each run
-at the spacing its fluence's nominal prediction converged at.
+"""An uncertainty_<condition>_<F-tag>_<k> job: its design rows at its fluence in this one process -> one part file,
+each run at the spacing the nominal prediction at that fluence converged at.
 
 The rule's params.design (sphablate.study.uncertainty.job_params) holds the nominal scene, the fluences and
 each design row's overrides.
@@ -31,10 +31,8 @@ with open(snakemake.log[0], "w") as log:  # noqa: F821
         log.write(f"[{done}/{total}, {time.perf_counter() - started:.0f} s] {text}\n")
         log.flush()
 
-    # the params hold the job's scenes (sphablate.study.uncertainty.job_params): no planning here; the spacing of each
-    # fluence is the one its nominal prediction (an input, in the order of the fluences) converged at
-    spacings = []
-    for path in snakemake.input.predictions:  # noqa: F821
-        with xr.open_dataset(path) as prediction:
-            spacings.append(float(prediction.attrs["prediction_spacing_um"]))
-    write_netcdf_atomic(run_job(snakemake.params.design, spacings, progress), snakemake.output[0])  # noqa: F821
+    # the params hold the job's scenes (sphablate.study.uncertainty.job_params): no planning here; the spacing is the
+    # one its nominal prediction (the input) converged at
+    with xr.open_dataset(snakemake.input.prediction) as prediction:  # noqa: F821
+        spacing = float(prediction.attrs["prediction_spacing_um"])
+    write_netcdf_atomic(run_job(snakemake.params.design, [spacing], progress), snakemake.output[0])  # noqa: F821

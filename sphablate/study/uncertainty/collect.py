@@ -54,13 +54,14 @@ def collect_uncertainty(plan: UncertaintyPlan, parts: dict):
                              "(stale file?)")
         cond = plan.conditions[job.condition]
         rows = list(job.samples)
+        k = fluences.index(job.fluence)
         for dataset in cond.datasets:
+            if job.fluence not in cond.dataset_fluences[dataset]:
+                continue
             j = datasets.index(dataset)
-            for f in cond.dataset_fluences[dataset]:
-                k, kk = fluences.index(f), cond.fluences.index(f)
-                for name in RUN_OUTPUTS:
-                    cube[name][rows, j, k] = part[name].values[:, kk]
-                spacing[j, k] = float(part["spacing"].values[kk]) * 1e6
+            for name in RUN_OUTPUTS:
+                cube[name][rows, j, k] = part[name].values[:, 0]
+            spacing[j, k] = float(part["spacing"].values[0]) * 1e6
     dims = ("sample", "dataset", "fluence")
     data = {name: (dims, cube[name], {"units": u, "long_name": ln}) for name, (u, ln) in RUN_OUTPUTS.items()}
 

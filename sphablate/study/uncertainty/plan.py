@@ -18,6 +18,7 @@ from ..plan import (
     _selected_ids,
     dataset_scene,
     fluence_grid,
+    fluence_tag,
     make_plan,
     validated_scene,
 )
@@ -27,21 +28,26 @@ from .inputs import parse_inputs
 NOMINAL, BAND, SALTELLI = "nominal", "band", "saltelli"
 
 
-
 @dataclass(frozen=True)
 class Job:
-    """One workflow job: every fluence of ``samples`` of one condition (rule ``uncertainty_<name>``)."""
+    """One workflow job: ``samples`` of one condition at one fluence [J/cm2] (rule ``uncertainty_<name>``). A job is
+    its (condition, fluence, samples) and nothing else: a fluence or dataset added beside it changes nothing of it."""
 
     condition: str
+    fluence: float
     index: int
     samples: tuple
 
     @property
+    def tag(self) -> str:
+        return fluence_tag(self.fluence)
+
+    @property
     def name(self) -> str:
-        return f"{self.condition}_{self.index}".replace("-", "_")
+        return f"{self.condition}_{self.tag}_{self.index}".replace("-", "_")
 
     def path(self, root: str) -> str:
-        return f"{root}/uncertainty/{self.condition}/part{self.index}.nc"
+        return f"{root}/uncertainty/{self.condition}/{self.tag}/part{self.index}.nc"
 
 
 @dataclass
@@ -72,10 +78,11 @@ class UncertaintyPlan:
     #: the nominal predictions (the study's ``full`` variant at every fluence of the plan), by run key
     runs: dict
 
-    def prediction_paths(self, condition: str, root: str) -> list[str]:
-        """The nominal predictions of a condition, in the order of its fluences."""
-        cond = self.conditions[condition]
-        return [self.runs[key].path(root) for key in cond.predictions]
+    def prediction_path(self, job: Job, root: str) -> str:
+        """The nominal prediction of a job's condition at its fluence (its samples run at the spacing it converged
+        at)."""
+        cond = self.conditions[job.condition]
+        return self.runs[cond.predictions[cond.fluences.index(job.fluence)]].path(root)
 
     @property
     def n_runs(self) -> int:
@@ -171,9 +178,11 @@ def make_uncertainty_plan(config: dict, plan: Plan | None = None, basedir: str |
                              {key: run for key, run in runs.runs.items() if key in used})
     for cond in conditions.values():
         _check_extremes(result, cond)
-        per_job = max(1, int(s["runs_per_job"]) // len(cond.fluences))
-        for index, start in enumerate(range(0, len(design), per_job)):
-            result.jobs.append(Job(cond.name, index, tuple(range(start, min(start + per_job, len(design))))))
+        per_job = max(1, int(s["runs_per_job"]))
+        for fluence in cond.fluences:
+            for index, start in enumerate(range(0, len(design), per_job)):
+                result.jobs.append(Job(cond.name, fluence, index,
+                                       tuple(range(start, min(start + per_job, len(design))))))
     return result
 
 
@@ -189,10 +198,10 @@ def _check_extremes(plan: UncertaintyPlan, cond: Condition) -> None:
 
 def job_params(plan: UncertaintyPlan, job: Job) -> str:
     """Everything a job runs, as JSON: the rule's params (a change re-runs the job) and the input of
-    :func:`run_job` (a job does not plan again): condition, nominal scene, fluences, design rows and
+    :func:`run_job` (a job does not plan again): condition, nominal scene, its fluence, design rows and
     each row's scene overrides."""
     cond = plan.conditions[job.condition]
     return json.dumps({"condition": job.condition, "index": job.index, "scene": cond.scene,
-                       "fluences": cond.fluences, "samples": list(job.samples),
+                       "fluences": [job.fluence], "samples": list(job.samples),
                        "overrides": [sample_overrides(plan, job.condition, s) for s in job.samples]},
                       sort_keys=True)
