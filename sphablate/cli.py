@@ -123,6 +123,13 @@ class Progress:
 # --------------------------------------------------------------------------
 
 
+def _say_estimate(scene: Scene) -> None:
+    """The run's cost before any work (sphablate.solver.resources.estimate_line) and its scope warnings, on stderr."""
+    from sphablate.solver.resources import estimate_line
+
+    print(f"sphablate: {estimate_line(scene.resolved()[0])} (upper estimates)", file=sys.stderr, flush=True)
+
+
 def _cmd_scene(args: argparse.Namespace) -> int:
     if args.json_schema:
         import json
@@ -133,6 +140,10 @@ def _cmd_scene(args: argparse.Namespace) -> int:
         return EXIT_OK
     scene = _load_scene(None if args.defaults else args.check, args.set)
     sys.stdout.write(scene.to_yaml())
+    if args.check:
+        _say_estimate(scene)
+        for note in scene.scope_warnings():
+            print(f"sphablate: warning: {note}", file=sys.stderr)
     return EXIT_OK
 
 
@@ -178,6 +189,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
     _check_output(args.output, args.scene)
     if not args.quiet:
+        _say_estimate(scene)
         _say_if_compiling()
     progress = None if args.quiet else Progress(sys.stderr)
     try:

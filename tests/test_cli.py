@@ -398,3 +398,31 @@ def test_a_signal_wrapped_by_numba_still_ends_the_run_as_that_signal(scene_file,
     out = tmp_path / "o.nc"
     assert cli.main(["run", scene_file(), "-o", str(out), "--quiet"]) == code
     assert "Traceback" not in capsys.readouterr().err and not out.exists()
+
+
+@pytest.mark.parametrize("scene", [
+    "domain: {dimension: 3, size_um: [200, 200, 10.4]}\n",                        # a 200 um box
+    "laser: {pulse_duration_ns: 1.0e6}\ndomain: {dimension: 1, size_um: [40]}\n",  # a 1 ms pulse
+])
+def test_a_long_run_says_what_it_costs_before_any_work(tmp_path, scene):
+    """`sphablate run` prints the box, particles, steps, time and memory estimates within seconds (and then is
+    stopped here); `scene --check` prints the same line."""
+    import selectors
+    import subprocess
+
+    path = tmp_path / "scene.yaml"
+    path.write_text(scene)
+    proc = subprocess.Popen(["sphablate", "run", str(path), "-o", str(tmp_path / "out.nc"), "--threads", "1"],
+                            stderr=subprocess.PIPE, text=True)
+    try:
+        with selectors.DefaultSelector() as wait:
+            wait.register(proc.stderr, selectors.EVENT_READ)
+            ready = wait.select(timeout=300)  # a bound against a hang, not a speed target
+        line = proc.stderr.readline() if ready else ""
+    finally:
+        proc.kill()
+        proc.communicate()
+    # the first thing the run says: its cost, before the lattice, the compile and the steps
+    assert "particles" in line and "steps" in line and "GB" in line, line
+    checked = subprocess.run(["sphablate", "scene", "--check", str(path)], capture_output=True, text=True)
+    assert checked.returncode == 0 and line.strip() in checked.stderr

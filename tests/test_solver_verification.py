@@ -187,3 +187,16 @@ def test_melting_surface_temperature_converges_to_the_finite_volume_reference(ma
     assert -0.30 < errors[0] < -0.15, errors
     assert abs(errors[-1]) < 0.06, errors
     assert np.all(orders >= 0.8), (errors, orders)
+
+
+def test_results_do_not_depend_on_the_steps_per_kernel_call(make_scene, monkeypatch):
+    """A large box reports progress after fewer steps per kernel call (run.PARTICLE_STEPS_PER_CALL): the same run."""
+    from sphablate.solver import run as run_module
+
+    scene = make_scene(domain={"dimension": 3, "size_um": [1.6, 1.6, 4.0]}, laser={"pulse_duration_ns": 2.0})
+    reference = simulate(scene)
+    monkeypatch.setattr(run_module, "PARTICLE_STEPS_PER_CALL", 7 * 1280)  # 7 steps per call on 1,280 particles
+    chunked = simulate(scene)
+    assert chunked.attrs["n_steps"] == reference.attrs["n_steps"]
+    for name in ("ablation_depth", "peak_surface_temperature", "surface_temperature", "depth"):
+        np.testing.assert_array_equal(chunked[name].values, reference[name].values, err_msg=name)

@@ -19,7 +19,10 @@ from . import diagnostics, output, reduction, resources, state, sweep
 from .lattice import ACTIVE, EJECTED, Lattice
 from .step import OK, advance, step_config, update_properties
 
-STEPS_PER_CALL = 500  # steps between progress reports
+#: most steps per kernel call (between progress reports)
+STEPS_PER_CALL = 500
+#: particle-steps per kernel call (about a second of work): a large box reports progress after fewer steps
+PARTICLE_STEPS_PER_CALL = 2_000_000
 #: most particles of a column that share the laser energy with laser_absorption: beer_lambert (at
 #: alpha >= 4e7 1/m the light falls below 1e-12 within 0.7 um, 28 particles at 0.025 um)
 BEER_LAMBERT_SHARES = 64
@@ -112,8 +115,14 @@ class Run:
     def n_steps(self):
         return int(self.clock.steps)
 
+    @property
+    def steps_per_call(self):
+        """Steps per kernel call: :data:`STEPS_PER_CALL`, fewer for a box so large that they would take over
+        a second (:data:`PARTICLE_STEPS_PER_CALL`), so that progress appears early in every run."""
+        return max(1, min(STEPS_PER_CALL, PARTICLE_STEPS_PER_CALL // max(1, self.lattice.n_particles)))
+
     def advance_to(self, t_stop, progress=None, end_time=None, t_cap=None):
-        """Step until t_stop [s], calling progress(t, end, steps, depth) every STEPS_PER_CALL steps.
+        """Step until t_stop [s], calling progress(t, end, steps, depth) after every :attr:`steps_per_call` steps.
 
         No step crosses t_cap [s] (default t_stop: the run stops exactly at t_stop); with a later
         t_cap the run stops at the end of the first step at or after t_stop.
@@ -133,7 +142,7 @@ class Run:
 
     def _advance_to(self, t_stop, t_cap, progress, end_time):
         while self.time < t_stop * (1.0 - 1e-14):
-            code = advance(t_stop, t_cap, STEPS_PER_CALL, self.cfg, self.material.params, self.sweep,
+            code = advance(t_stop, t_cap, self.steps_per_call, self.cfg, self.material.params, self.sweep,
                            self.particles, self.fields, self.stencil, self.columns, self.padded, self.partials,
                            self.clock, self.audit)
             if code != OK:

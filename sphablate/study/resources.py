@@ -9,6 +9,14 @@ from __future__ import annotations
 import math
 
 from sphablate.scene import Scene
+from sphablate.solver.resources import (
+    DIFFUSIVITY_BOUND,
+    EXTRA_STEPS,
+    SECONDS_PER_PARTICLE_STEP,
+    box_particles,
+    step_estimate,
+)
+from sphablate.solver.resources import simulated_particles as _simulated_particles
 
 __all__ = ["DIFFUSIVITY_BOUND", "EXTRA_STEPS", "JOB_WRAPPER_MB", "PARTICLES_PER_THREAD", "job_requests",
            "repeated_runtime_min", "run_mem_mb", "run_particles", "run_runtime_min", "run_scenes", "run_steps",
@@ -16,25 +24,17 @@ __all__ = ["DIFFUSIVITY_BOUND", "EXTRA_STEPS", "JOB_WRAPPER_MB", "PARTICLES_PER_
 
 #: two Snakemake processes wrap each job on a cluster (batch script and job step) [MB]
 JOB_WRAPPER_MB = 500
-#: wall time per particle and step on one thread, generous (measured 0.4-1.8 us) [s]
-SECONDS_PER_PARTICLE_STEP = 2.0e-6
 #: start-up, cache load, a first compilation of the kernels by numba_warmup.sh [s]
 RUN_FIXED_SECONDS = 120
-#: steps beyond end time / max time step: temperature- and mass-limited steps (seen: <= 1600)
-EXTRA_STEPS = 2000
 #: set-up and output of one run beyond its steps: scene, material, lattice, the result Dataset
 #: (measured 0.04 s for a 1D column in the uncertainty study; generous) [s]
 RUN_SETUP_SECONDS = 0.2
 
 
 def run_particles(scene: dict) -> int:
-    """Particles of a run's box (boundary layers included): an upper bound of what it simulates.
-
-    ``scene`` is a run's scene as a nested dict (``Run.scene``); the solver may reduce the box
-    (mirror symmetry, untouched depth), never enlarge it.
-    """
-    nx, ny, nz = Scene.from_dict(scene).lattice_shape
-    return int(nx * ny * nz)
+    """Particles of a run's box (boundary layers included; :func:`sphablate.solver.resources.box_particles`):
+    an upper bound of what it simulates. ``scene`` is a run's scene as a nested dict (``Run.scene``)."""
+    return box_particles(Scene.from_dict(scene))
 
 
 #: simulated particles per numba thread below which a second thread does not pay in a study: at
@@ -45,13 +45,8 @@ PARTICLES_PER_THREAD = 12000
 
 
 def simulated_particles(scene: dict) -> int:
-    """Upper estimate of the particles a run simulates: its box, halved (2D) or quartered (3D) by the
-    mirror symmetry of the default reductions (``numerics.reduce``)."""
-    s = Scene.from_dict(scene)
-    n = run_particles(scene)
-    if s.numerics.reduce:
-        n //= {1: 1, 2: 2, 3: 4, "auto": 4}[s.domain.dimension]
-    return max(int(n), 1)
+    """Upper estimate of the particles a run simulates (:func:`sphablate.solver.resources.simulated_particles`)."""
+    return _simulated_particles(Scene.from_dict(scene))
 
 
 def run_threads(scene: dict, max_threads: dict, particles_per_thread: int = PARTICLES_PER_THREAD) -> int:
@@ -63,19 +58,9 @@ def run_threads(scene: dict, max_threads: dict, particles_per_thread: int = PART
     return max(1, min(limit, simulated_particles(scene) // max(1, int(particles_per_thread))))
 
 
-#: thermal diffusivity [m2/s] above the metal's largest (aluminium: 9.7e-5 m2/s at 300 K), for the diffusion limit
-#: of the step at fine spacings
-DIFFUSIVITY_BOUND = 1.0e-4
-
-
 def run_steps(scene: dict) -> int:
-    """Upper estimate of a run's time steps: the larger of twice end time / max step and end time over the
-    explicit diffusion limit 0.3 dx^2 / :data:`DIFFUSIVITY_BOUND` (which binds at fine spacings), plus
-    :data:`EXTRA_STEPS`."""
-    s = Scene.from_dict(scene)
-    max_dt = s.numerics.max_time_step_s
-    diffusion_dt = 0.3 * s.spacing_m**2 / DIFFUSIVITY_BOUND
-    return int(math.ceil(round(max(2 * s.end_time_s / max_dt, s.end_time_s / diffusion_dt), 6))) + EXTRA_STEPS
+    """Upper estimate of a run's time steps (:func:`sphablate.solver.resources.step_estimate`)."""
+    return step_estimate(Scene.from_dict(scene))
 
 
 def run_scenes(run) -> list[dict]:
@@ -100,15 +85,9 @@ def run_mem_mb(scene: dict) -> int:
     the one the solver checks a run against) plus :data:`JOB_WRAPPER_MB`. The 3D paper box
     (29,952 particles) asks for 900 MB; measured peak RSS of ``sphablate run`` is ~240 MB.
     """
-    from sphablate.solver.lattice import Lattice
-    from sphablate.solver.resources import memory_estimate
+    from sphablate.solver.resources import estimate
 
-    s = Scene.from_dict(scene)
-    dimension = s.domain.dimension
-    lattice = Lattice(s.lattice_shape, s.spacing_m, 3 if dimension == "auto" else dimension,
-                      s.domain.boundary_layers, s.domain.smoothing_length_ratio)
-    estimate = memory_estimate(lattice.n_particles, lattice.padded_layout[4], len(s.output.snapshot_times_ns))
-    return int(math.ceil((estimate / 1e6 + JOB_WRAPPER_MB) / 100) * 100)
+    return int(math.ceil((estimate(Scene.from_dict(scene))["memory_bytes"] / 1e6 + JOB_WRAPPER_MB) / 100) * 100)
 
 
 def run_runtime_min(scene: dict, threads: int = 1) -> int:
