@@ -206,6 +206,11 @@ def _cmd_run(args: argparse.Namespace) -> int:
               file=sys.stderr)
         print(f"model: {ds.attrs['dimension_simulated']}D, {ds.attrs['n_particles']} particles; "
               f"{ds.attrs['reduction']}", file=sys.stderr)
+        if "crater_diameter" in ds:
+            print(f"crater ({ds.attrs['crater_model']}): central depth {float(ds['ablation_depth']) * 1e6:.3f} um, "
+                  f"diameter {float(ds['crater_diameter']) * 1e6:.2f} um (where it is "
+                  f"{scene.output.crater_depth_threshold_um:g} um deep), volume "
+                  f"{float(ds['crater_volume']) * 1e18:.4g} um3", file=sys.stderr)
         if "shielding_onset_time" in ds:
             from sphablate.solver.output import SHIELDING_ONSET_TRANSMISSION
 

@@ -426,3 +426,17 @@ def test_a_long_run_says_what_it_costs_before_any_work(tmp_path, scene):
     assert "particles" in line and "steps" in line and "GB" in line, line
     checked = subprocess.run(["sphablate", "scene", "--check", str(path)], capture_output=True, text=True)
     assert checked.returncode == 0 and line.strip() in checked.stderr
+
+
+def test_a_crater_run_says_its_depth_diameter_and_volume(tmp_path, capsys):
+    scene = tmp_path / "crater.yaml"
+    scene.write_text("laser: {spatial_profile: gaussian, spot_radius_um: 40, fluence_J_cm2: 10, wavelength_nm: 1064, "
+                     "pulse_duration_ns: 0.5}\ndomain: {dimension: 3, size_um: [4.8, 4.8, 6.0]}\n")
+    assert cli.main(["run", str(scene), "-o", str(tmp_path / "crater.nc"), "--threads", "1"]) == 0
+    err = capsys.readouterr().err
+    with xr.open_dataset(tmp_path / "crater.nc") as ds:
+        depth, diameter = float(ds["ablation_depth"]) * 1e6, float(ds["crater_diameter"]) * 1e6
+        volume = float(ds["crater_volume"]) * 1e18
+    assert (f"crater (independent 1D columns): central depth {depth:.3f} um, "
+            f"diameter {diameter:.2f} um (where it is 0.01 um deep), volume {volume:.4g} um3") in err
+    assert "as the lateral diffusion length" in err and "up to which columns hold" in err

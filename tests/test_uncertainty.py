@@ -272,3 +272,19 @@ def test_a_fluence_added_beside_a_job_leaves_the_job_as_it_was():
     new = {job.path("r"): uq.job_params(after, job) for job in after.jobs}
     assert set(old) < set(new) and all(new[path] == params for path, params in old.items())
     assert {path for path in set(new) - set(old)} == {j.path("r") for j in after.jobs if j.fluence == 7.0}
+
+
+def test_an_overlay_changes_a_distribution_kind_by_nulling_the_old_parameters():
+    """Overlays merge key by key, so {name: uniform} over a truncnorm keeps mean and sd: null removes them."""
+    from sphablate.study.config import merge_config
+
+    config = _config()
+    merge_config(config, {"uncertainty": {"inputs": {"critical_temperature": {"distribution": {
+        "name": "uniform", "lower": 6000, "upper": 7400}}}}})
+    with pytest.raises(StudyError, match="mean: null, sd: null"):
+        uq.make_uncertainty_plan(config, basedir=REPO)
+    merge_config(config, {"uncertainty": {"inputs": {"critical_temperature": {"distribution": {
+        "mean": None, "sd": None}}}}})
+    plan = uq.make_uncertainty_plan(config, basedir=REPO)
+    (tc,) = [i for i in plan.inputs if i.name == "critical_temperature"]
+    assert tc.distribution == {"name": "uniform", "lower": 6000, "upper": 7400}

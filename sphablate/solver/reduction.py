@@ -183,8 +183,9 @@ def crater_columns(scene):
     radius = laser.spot_radius_um
     L = math.sqrt(max_diffusivity(scene.material()) * scene.end_time_s) * 1e6
     length = radius / 4 if laser.spatial_profile == "gaussian" else radius
-    what = "w / 4 (the gaussian's flank)" if laser.spatial_profile == "gaussian" else "the top_hat radius"
+    what = "w / 4, the gaussian's flank" if laser.spatial_profile == "gaussian" else "the top_hat radius"
     ok = L <= CRATER_COLUMN_RATIO * length
     verdict = "independent 1D columns" if ok else "3D kept"
-    return ok, (f"crater: {verdict}: the diffusion length {L:.2f} um is {L / length:.2f} x {what} = {length:.2f} "
-                f"um ({'<=' if ok else '>'} {CRATER_COLUMN_RATIO:g})")
+    relation = "at most" if ok else "more than"
+    return ok, (f"crater: {verdict}, as the lateral diffusion length {L:.2f} um is {L / length:.2f} of {what} "
+                f"({length:.2f} um): {relation} the {CRATER_COLUMN_RATIO:g} up to which columns hold")

@@ -105,7 +105,9 @@ def parse_inputs(section: dict, where: str = "uncertainty.inputs") -> list[Input
         if not isinstance(spec, dict):
             errors.append(f"{at} = {spec!r}: must be a mapping with key or mix, distribution and source")
             continue
-        dist = dict(spec.get("distribution") or {})
+        # a parameter set to null is not given: a config overlay (merged key by key) changes the kind of a
+        # distribution by nulling the parameters of the old kind, e.g. {name: uniform, mean: null, sd: null}
+        dist = {key: value for key, value in (spec.get("distribution") or {}).items() if value is not None}
         kind = dist.get("name")
         if kind not in DISTRIBUTIONS:
             errors.append(f"{at}.distribution.name = {kind!r}: must be one of {', '.join(DISTRIBUTIONS)}")
@@ -113,8 +115,11 @@ def parse_inputs(section: dict, where: str = "uncertainty.inputs") -> list[Input
         wanted = set(DISTRIBUTIONS[kind])
         given = set(dist) - {"name"}
         if given != wanted:
+            extra = sorted(given - wanted)
+            hint = (f" (an overlay that changes the kind sets the others to null: "
+                    f"{', '.join(f'{key}: null' for key in extra)})" if extra else "")
             errors.append(f"{at}.distribution: {kind} takes {', '.join(sorted(wanted))}, got "
-                          f"{', '.join(sorted(given)) or 'nothing'}")
+                          f"{', '.join(sorted(given)) or 'nothing'}{hint}")
             continue
         if ("key" in spec) == ("mix" in spec):
             errors.append(f"{at}: give either key (the scene key the value goes to) or mix ({{key: [at 0, at 1]}})")
