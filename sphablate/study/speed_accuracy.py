@@ -289,3 +289,20 @@ def analyse_speed_accuracy(ds, section: dict):
     out.attrs["base_setting"] = json.dumps({"smoothing_length_ratio": base_setting[0],
                                             "max_time_step_s": base_setting[1], "reduce": bool(base_setting[2])})
     return out
+
+
+def report_tables(results) -> dict:
+    """The speed/accuracy report's tables by file name (``workflow/rules/speed_accuracy.smk`` writes them, the notebook
+    shows them): ``recommendation.csv``, per scene its reference depth [um] (kind, error), observed order, status and
+    the recommended (cheapest within tolerance) setting."""
+    import pandas as pd
+
+    return {"recommendation.csv": pd.DataFrame({
+        "scene": results.scene_name.values,
+        "reference_depth_um": results.scene_reference_depth.values,
+        "reference": results.scene_reference_kind.values,
+        "reference_error_um": results.scene_reference_error.values,
+        "observed_order": results.scene_order.values,
+        "status": results.scene_status.values,
+        "recommended": results.scene_recommended.values,
+    })}

@@ -135,3 +135,22 @@ def stability_table(plan, run_files: dict, energy_tolerance: float = 1e-9):
     table["monotone_ok"] = table["sweep"].map(mono)
     table["passed"] = table[["finite", "audit_ok", "temperature_ok", "zero_ok", "monotone_ok"]].all(axis=1)
     return table
+
+
+def report_tables(table) -> dict:
+    """The stability report's tables by file name (``workflow/rules/stability.smk`` writes them, the notebook shows
+    them): ``cost.csv``, the explicit conduction's cost against spacing with the dielectric transition (k = 2000 W/(m K)
+    above 0.8 Tc) and without it: steps, wall time [s], particles, the floor end time / max step, the excess steps the
+    transition forces, steps over the floor and the solver's time per particle and step [us]."""
+    cost = table[table["role"].isin(["diffusion", "diffusion_reference"])].copy()
+    cost["spacing_um"] = cost["sweep"].str.extract(r"_(\d+p\d+)um")[0].str.replace("p", ".").astype(float)
+    cost["k2000"] = cost["role"] == "diffusion"
+    pivot = cost.pivot_table(index=["dimension", "spacing_um"], columns="k2000",
+                             values=["steps", "wall_time_s", "n_particles"])
+    pivot.columns = [f"{a}_{'k2000' if b else 'no_transition'}" for a, b in pivot.columns]
+    pivot["floor_steps"] = cost.groupby(["dimension", "spacing_um"])["floor_steps"].first()
+    pivot["excess_steps"] = pivot["steps_k2000"] - pivot["steps_no_transition"]
+    pivot["steps_over_floor"] = pivot["steps_k2000"] / pivot["floor_steps"]
+    pivot["us_per_particle_step"] = 1e6 * pivot["wall_time_s_k2000"] / (pivot["steps_k2000"] *
+                                                                         pivot["n_particles_k2000"])
+    return {"cost.csv": pivot}

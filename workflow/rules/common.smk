@@ -4,6 +4,8 @@ import functools
 import json
 import os
 
+import pandas as pd
+
 from sphablate import _cache
 from sphablate.io import load_dataset, write_netcdf_atomic, write_tables, write_text_atomic
 from sphablate.study import ablation as _ablation
@@ -11,6 +13,8 @@ from sphablate.study import collect as _collect
 from sphablate.study import config as _config
 from sphablate.study import registry as _registry
 from sphablate.study import resources as _resources
+from sphablate.study import speed_accuracy as _speed_accuracy
+from sphablate.study import stability as _stability
 from sphablate.study import uncertainty as _uncertainty
 
 # every schema violation named by its key path, then the schema's defaults filled in (sphablate.study.config: the
@@ -86,6 +90,10 @@ def _report_tables(name, input):
         return _ablation.report_tables(
             load_dataset(input.depths), section.get("sensitivity") or {}, section.get("claims") or {}
         )
+    if name == "speed_accuracy":
+        return _speed_accuracy.report_tables(load_dataset(input.results))
+    if name == "stability":
+        return _stability.report_tables(pd.read_csv(input.table))
     return _uncertainty.report_tables(load_dataset(input.uncertainty), uncertainty_section().get("claims") or {})
 
 

@@ -20,11 +20,24 @@ rule speed_accuracy_collect:
         collect_runs("speed_accuracy", input, output, log)
 
 
+rule speed_accuracy_tables:
+    """The report's table: the recommended setting per scene."""
+    input:
+        results=f"{RESULTS}/speed_accuracy.nc",
+    output:
+        f"{SPEED_ACCURACY_DIR}/recommendation.csv",
+    log:
+        f"{RESULTS}/logs/speed_accuracy_tables.log",
+    run:
+        write_report_tables("speed_accuracy", input, output, log)
+
+
 rule speed_accuracy:
     """The speed/accuracy report: depth vs spacing with Richardson, Pareto plot, recommendation."""
     input:
         notebook="workflow/notebooks/speed_accuracy.ipynb",
         results=f"{RESULTS}/speed_accuracy.nc",
+        table=f"{SPEED_ACCURACY_DIR}/recommendation.csv",
     output:
         html=report(
             f"{REPORTS}/speed_accuracy.html",
@@ -40,7 +53,6 @@ rule speed_accuracy:
             )
             for name in SPEED_ACCURACY_PNGS
         ],
-        table=f"{SPEED_ACCURACY_DIR}/recommendation.csv",
     log:
         f"{RESULTS}/logs/figures/speed_accuracy.log",
     conda:

@@ -19,11 +19,24 @@ rule stability_table:
         collect_runs("stability", input, output, log)
 
 
+rule stability_tables:
+    """The report's table: the explicit conduction's cost against spacing, with and without the transition."""
+    input:
+        table=f"{RESULTS}/stability.csv",
+    output:
+        f"{STABILITY_DIR}/cost.csv",
+    log:
+        f"{RESULTS}/logs/stability_tables.log",
+    run:
+        write_report_tables("stability", input, output, log)
+
+
 rule stability:
     """The stability report: every check per run and sweep, and the explicit-conduction cost."""
     input:
         notebook="workflow/notebooks/stability.ipynb",
         table=f"{RESULTS}/stability.csv",
+        cost=f"{STABILITY_DIR}/cost.csv",
     output:
         html=report(
             f"{REPORTS}/stability.html",
@@ -35,7 +48,6 @@ rule stability:
             report(f"{STABILITY_DIR}/{name}.png", caption="../report/stability.rst", category="Stability")
             for name in STABILITY_PNGS
         ],
-        table=f"{STABILITY_DIR}/cost.csv",
     log:
         f"{RESULTS}/logs/figures/stability.log",
     conda:
