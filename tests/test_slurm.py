@@ -42,7 +42,7 @@ ROOT = Path(__file__).resolve().parents[1]
 STUDY = "slurmtest"
 CONFIGS = ["config/quick.yaml", "config/slurmtest.yaml"]
 TARGETS = [f"results/{STUDY}/depths.nc", f"results/{STUDY}/runs/515nm_10ns/evolution/F7p500.nc"]
-# tests/slurm/study.yaml: 4 predictions into depths.nc + the evolution run, in simulate_<batch> jobs
+# tests/slurm/study.yaml: 4 predictions into depths.nc + the evolution run, in simulate jobs
 N_RUNS = 5
 # A failure, not a pass, when a run has not finished by then (the study takes ~1-3 min).
 RUN_LIMIT_S = 600

@@ -1,7 +1,7 @@
 # The ablation study (docs/ablation.md): every variant of config `ablation:` on its
 # datasets -> results/<study>/ablation/depths.nc -> reports/<study>/ablation_study.html.
 # A separate target, not in `all`:  snakemake --cores 2 ablation_study
-# Runs are simulate_<batch> jobs (simulate.smk) with the main study's paths; identical scenes share a run.
+# Runs are simulate jobs (simulate.smk) with the main study's paths; identical scenes share a run.
 
 ABLATION_DIR = f"{REPORTS}/ablation_study"
 ABLATION_PNGS = ["depth_vs_fluence", "relative_change", "sensitivity"]

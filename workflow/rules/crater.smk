@@ -1,7 +1,7 @@
 # Craters of a round spot per dataset (docs/solver.md, "Round spots"): config `crater:` ->
 # results/<study>/craters.nc -> reports/<study>/crater.html (+ PNGs).
 # A separate target, not in `all`:  snakemake --cores 2 crater
-# Each run is one of the simulate_<batch> jobs (simulate.smk): results/<study>/runs/<condition>/crater/<F-tag>.nc
+# Each run is one of the simulate jobs (simulate.smk): results/<study>/runs/<condition>/crater/<F-tag>.nc
 
 CRATER_DIR = f"{REPORTS}/crater"
 CRATER_PNGS = ["profiles", "volume"]

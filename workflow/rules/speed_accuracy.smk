@@ -1,7 +1,7 @@
 # The speed/accuracy trade (docs/speed_accuracy.md): config `speed_accuracy:` ->
 # results/<study>/speed_accuracy.nc -> reports/<study>/speed_accuracy.html (+ PNGs, CSV).
 # A separate target, not in `all`:  snakemake --cores 2 speed_accuracy
-# Each sweep point is one run of the simulate_<batch> jobs (simulate.smk):
+# Each sweep point is one simulate job (simulate.smk):
 # results/<study>/runs/<condition>/sa_dx<dx>_h<h/dx>_dt<max dt>_r<reduce>/<F-tag>.nc
 
 SPEED_ACCURACY_DIR = f"{REPORTS}/speed_accuracy"

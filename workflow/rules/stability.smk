@@ -1,7 +1,7 @@
 # Stability at the corners of the parameter space (docs/speed_accuracy.md): config
 # `stability:` -> results/<study>/stability.csv -> reports/<study>/stability.html (+ PNGs).
 # A separate target, not in `all`:  snakemake --cores 2 stability
-# Each run is one of the simulate_<batch> jobs (simulate.smk): results/<study>/runs/<sweep>/stability/<F-tag>.nc
+# Each run is one of the simulate jobs (simulate.smk): results/<study>/runs/<sweep>/stability/<F-tag>.nc
 
 STABILITY_DIR = f"{REPORTS}/stability"
 STABILITY_PNGS = ["checks", "cost"]
