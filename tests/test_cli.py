@@ -154,7 +154,8 @@ def test_run_writes_output_and_summary(capsys, scene_file, tmp_path, fake_solver
     err = capsys.readouterr().err
     assert "0.100 um" in err and "100 steps" in err and str(out) in err
     lines = [line for line in err.splitlines() if "compiling the solver" not in line]  # a cold cache says so
-    assert len(lines) <= 12  # ~10% progress lines plus the summary
+    assert "particles" in lines[0] and "(upper estimates)" in lines[0]  # what the run costs, first
+    assert len(lines) <= 13  # the estimate, ~10% progress lines and the summary
 
 
 def test_run_quiet_prints_nothing(capsys, scene_file, tmp_path, fake_solver):

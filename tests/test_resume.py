@@ -48,8 +48,9 @@ def _command(*extra):
 
 
 def _interrupt(work, signum):
-    """Start the study, wait for its first finished run, then send ``signum`` to its process group."""
-    proc = subprocess.Popen(_command(), cwd=work, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+    """Start the study on one core (one job at a time, so the state it is interrupted in is always the same: one
+    finished run, the next in flight), wait for its first finished run, then send ``signum`` to its process group."""
+    proc = subprocess.Popen(_command("--cores", "1"), cwd=work, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
                             start_new_session=True)
     runs = work / "results" / "resume" / "runs"
     deadline = time.monotonic() + 600
@@ -59,7 +60,7 @@ def _interrupt(work, signum):
     os.killpg(proc.pid, signum)
     proc.wait(timeout=300)
     finished = len(list(runs.rglob("*.nc")))
-    assert finished < 6, "every run had finished: nothing was interrupted"
+    assert finished == 1, f"{finished} runs had finished when the study was interrupted (one job at a time: 1)"
     return finished
 
 
