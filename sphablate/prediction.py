@@ -39,7 +39,7 @@ import numpy as np
 
 from sphablate.errors import SphablateWarning
 
-__all__ = ["Prediction", "SPACINGS_UM", "column_depth_um", "predict", "prediction_scene"]
+__all__ = ["Prediction", "SPACINGS_UM", "column_depth_um", "predict", "prediction_scene", "run_study_scene"]
 
 #: spacings [um] of the refinement, coarsest first (each halves the last; 0.4 um sinks divide by each)
 SPACINGS_UM = (0.2, 0.1, 0.05, 0.025, 0.0125, 0.00625)
@@ -240,3 +240,23 @@ def _annotate(ds, p: Prediction, scene):
                     prediction_column_depth_um=p.column_depth_um, prediction_reasons="\n".join(p.reasons),
                     prediction_scene=scene.to_yaml())
     return ds
+
+
+def run_study_scene(scene, kind: str, spacing_um: float | None = None, progress=None, log=None):
+    """The one runner of the study's runs (the workflow's simulate jobs and the uncertainty jobs): the Dataset of
+    ``scene`` as the study runs it.
+
+    ``kind`` ``"prediction"``: :func:`predict` (refined until converged, its Dataset), or with ``spacing_um`` [um] the
+    prediction's geometry at that spacing only (the uncertainty band's samples, at the spacing their nominal
+    prediction converged at); ``"reading"``: the scene as given (:func:`sphablate.solver.simulate`). ``progress``
+    goes to the solver, ``log`` gets the prediction's decisions.
+    """
+    from sphablate.solver import simulate
+
+    if kind == "reading":
+        return simulate(scene, progress=progress)
+    if kind != "prediction":
+        raise ValueError(f"kind = {kind!r}: 'prediction' or 'reading'")
+    if spacing_um is None:
+        return predict(scene, progress=progress, log=log).dataset
+    return simulate(prediction_scene(scene, spacing_um), progress=progress, check_memory=False)

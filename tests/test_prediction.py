@@ -123,3 +123,19 @@ def test_prediction_agrees_with_the_continuum_reference(wavelength, pulse, fluen
     assert abs(reference["energy_balance_error"]) < 1e-9 * reference["absorbed"]
     assert p.depth_um == pytest.approx(reference["depth"] * 1e6, rel=0.03), (p.depths_um, reference["depth"])
     assert np.isfinite(p.discretisation_error_um)
+
+
+def test_the_study_runner_is_predict_simulate_and_the_fixed_spacing_column():
+    """run_study_scene: a prediction is predict's Dataset, a reading the scene as given, a prediction at a given
+    spacing the prediction's column at it (the uncertainty band's samples)."""
+    from sphablate.prediction import run_study_scene
+
+    scene = Scene.from_dict({"laser": {"wavelength_nm": 1064, "pulse_duration_ns": 0.5, "fluence_J_cm2": 10.0},
+                             "domain": {"dimension": 1, "size_um": [6.0]}})
+    predicted = float(predict(scene).dataset["ablation_depth"])
+    assert float(run_study_scene(scene, "prediction")["ablation_depth"]) == predicted
+    assert float(run_study_scene(scene, "reading")["ablation_depth"]) == float(simulate(scene)["ablation_depth"])
+    column = run_study_scene(scene, "prediction", 0.05)
+    assert float(column["ablation_depth"]) == float(simulate(prediction_scene(scene, 0.05))["ablation_depth"])
+    with pytest.raises(ValueError, match="'prediction' or 'reading'"):
+        run_study_scene(scene, "box")

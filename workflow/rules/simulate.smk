@@ -1,6 +1,7 @@
 # The SPH runs: one job per run (rule simulate, wildcards condition/variant/tag: the run's key), which writes its
-# scene file and its netCDF: `sphablate predict` for a prediction (a variant), `sphablate run` for a reading run as
-# given. A run's identity is its key and its scene (params.scene) and nothing else: a dataset or fluence added
+# scene file and its netCDF with the study's one runner (sphablate.prediction.run_study_scene, which the uncertainty
+# jobs use too): a prediction for a variant (what `sphablate predict` gives), the scene as given for a reading (what
+# `sphablate run` gives). A run's identity is its key and its scene (params.scene) and nothing else: a dataset or fluence added
 # beside it adds jobs and re-runs none. On a cluster, `--groups simulate=runs --group-components runs=N` submits N
 # runs per job (docs/cluster.md).
 
@@ -31,7 +32,7 @@ rule simulate:
     params:
         # the resolved scene: a change of config or card changes it and re-runs the run
         scene=lambda wildcards: json.dumps(study_run(wildcards).scene, sort_keys=True),
-        # sphablate predict (a variant) or sphablate run (a reading)
+        # prediction (a variant) or reading (run as given)
         kind=lambda wildcards: study_run(wildcards).kind,
         cache=NUMBA_CACHE,
         # compiles the kernels once per version of the sources (see the script)

@@ -56,9 +56,8 @@ def run_job(params: str, spacings_um, progress=None):
     import xarray as xr
 
     from sphablate.io import provenance_attrs
-    from sphablate.prediction import prediction_scene
+    from sphablate.prediction import run_study_scene
     from sphablate.scene import Scene
-    from sphablate.solver import simulate
 
     spec = json.loads(params)
     shape = (len(spec["samples"]), len(spec["fluences"]))
@@ -66,8 +65,8 @@ def run_job(params: str, spacings_um, progress=None):
     total = shape[0] * shape[1]
     for i, (sample, overrides) in enumerate(zip(spec["samples"], spec["overrides"])):
         for k, fluence in enumerate(spec["fluences"]):
-            scene = prediction_scene(Scene.from_dict(run_scene(spec["scene"], overrides, fluence)), spacings_um[k])
-            run = simulate(scene, check_memory=False)
+            scene = Scene.from_dict(run_scene(spec["scene"], overrides, fluence))
+            run = run_study_scene(scene, "prediction", spacings_um[k])
             for name in ("ablation_depth", "depth_phase_explosion", "depth_evaporation"):
                 values[name][i, k] = float(run[name]) * 1e6
             for name in ("peak_surface_temperature", "energy_balance_error"):
