@@ -17,4 +17,5 @@ dependencies:
   - nbconvert >=7.0
   - scipy >=1.10
   - salib >=1.4.8
+  - jsonschema >=4.0
   - pip
