@@ -96,6 +96,8 @@ class Progress:
             Current ablation depth (m).
         """
         fraction = min(max(time_s / end_time_s, 0.0), 1.0) if end_time_s > 0 else 1.0
+        if fraction < self._next_fraction - 0.1 - 1e-9:  # a new run (a prediction's next spacing): report it too
+            self._next_fraction = 0.1
         status = (f"{time_s * 1e9:.2f}/{end_time_s * 1e9:.2f} ns  steps {n_steps}  "
                   f"depth {depth_m * 1e6:.3f} um")
         if self.tty:

@@ -441,3 +441,14 @@ def test_a_crater_run_says_its_depth_diameter_and_volume(tmp_path, capsys):
     assert (f"crater (independent 1D columns): central depth {depth:.3f} um, "
             f"diameter {diameter:.2f} um (where it is 0.01 um deep), volume {volume:.4g} um3") in err
     assert "as the lateral diffusion length" in err and "up to which columns hold" in err
+
+
+def test_progress_reports_every_run_of_a_sequence():
+    """A prediction runs several spacings one after the other: each gets its ~10 % lines, not only the first."""
+    stream = io.StringIO()
+    progress = cli.Progress(stream)
+    for _ in range(3):
+        for k in range(1, 11):
+            progress(k * 1e-9, 10e-9, k, 0.0)
+    lines = stream.getvalue().splitlines()
+    assert len(lines) == 30 and sum(line.startswith("100%") for line in lines) == 3
