@@ -126,7 +126,7 @@ class Progress:
 
 
 def _say_estimate(scene: Scene) -> None:
-    """The run's cost before any work (sphablate.solver.resources.estimate_line) and its scope warnings, on stderr."""
+    """The run's cost before any work (sphablate.solver.resources.estimate_line), on stderr."""
     from sphablate.solver.resources import estimate_line
 
     print(f"sphablate: {estimate_line(scene.resolved()[0])} (upper estimates)", file=sys.stderr, flush=True)

@@ -369,11 +369,15 @@ def error(key: str, value: Any, problem: str) -> str:
     return f"{key} = {fmt(value)}: {problem}"
 
 
+def key_hint(prefix: str, key: Any, names) -> str:
+    """For a key that is not in ``names``: the closest name (``did you mean ...?``) or the allowed ones."""
+    close = difflib.get_close_matches(str(key), list(names), n=1)
+    return f"did you mean {prefix}{close[0]}?" if close else "allowed keys: " + ", ".join(prefix + k for k in names)
+
+
 def unknown_key(prefix: str, key: Any, value: Any, names) -> str:
     """The message for a key that is not in ``names``, with the closest name or the allowed ones."""
-    close = difflib.get_close_matches(str(key), list(names), n=1)
-    hint = f"did you mean {prefix}{close[0]}?" if close else "allowed keys: " + ", ".join(prefix + k for k in names)
-    return error(f"{prefix}{key}", value, f"unknown key; {hint}")
+    return error(f"{prefix}{key}", value, f"unknown key; {key_hint(prefix, key, names)}")
 
 
 def check_fields(spec: dict, raw: dict, prefix: str = "") -> tuple[dict, list[str]]:

@@ -9,7 +9,7 @@ from typing import Any
 
 import yaml
 
-from sphablate.schema import fmt, load_yaml, lookup, merge, undot, unknown_key
+from sphablate.schema import fmt, key_hint, load_yaml, lookup, merge, undot
 
 from .checks import SceneError, auto_spacing, end_time_ns, spacings_per_side, validate
 from .spec import SPEC, VALIDATED_RANGES
@@ -80,7 +80,7 @@ class Section:
         if key in values:
             return values[key]
         name = object.__getattribute__(self, "_name")
-        raise AttributeError(unknown_key(f"{name}.", key, None, values).replace(" = null", ""))
+        raise AttributeError(f"{name}.{key}: unknown key; {key_hint(f'{name}.', key, values)}")
 
     def __setattr__(self, key: str, value: Any) -> None:
         raise AttributeError(f"a scene is never modified in place: use scene.with_updates("
@@ -120,6 +120,7 @@ class Scene:
         self._data = validate(raw)
         self._resolved: tuple[Scene, str] | None = None
         self._material = None
+        self._views: dict[str, Section] = {}
 
     # construction --------------------------------------------------------
 
@@ -171,31 +172,38 @@ class Scene:
 
     # access --------------------------------------------------------------
 
+    def _section(self, name: str) -> Section:
+        """The view of section ``name``, made once (a scene never changes); the domain's of the resolved scene."""
+        if name not in self._views:
+            data = self.resolved()[0]._data if name == "domain" else self._data
+            self._views[name] = Section(name, data[name])
+        return self._views[name]
+
     @property
     def laser(self) -> Section:
         """The laser section, e.g. ``scene.laser.fluence_J_cm2`` [J/cm2]."""
-        return Section("laser", self._data["laser"])
+        return self._section("laser")
 
     @property
     def domain(self) -> Section:
         """The domain section as simulated: ``spacing_um`` [um] is never ``auto`` (it is the spacing ``auto``
         stands for, and ``boundary_layers`` the layers that keep the sinks' thickness: :meth:`resolved`)."""
-        return Section("domain", self.resolved()[0]._data["domain"])
+        return self._section("domain")
 
     @property
     def physics(self) -> Section:
         """The physics switches, e.g. ``scene.physics.plume_shielding``."""
-        return Section("physics", self._data["physics"])
+        return self._section("physics")
 
     @property
     def numerics(self) -> Section:
         """The numerics section, e.g. ``scene.numerics.depth_tolerance``."""
-        return Section("numerics", self._data["numerics"])
+        return self._section("numerics")
 
     @property
     def output(self) -> Section:
         """The output section, e.g. ``scene.output.probe_depths_um`` [um]."""
-        return Section("output", self._data["output"])
+        return self._section("output")
 
     @property
     def material_name(self) -> str:

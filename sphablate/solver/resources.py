@@ -1,5 +1,5 @@
 """What one run costs, known before any work: its particles, steps, time and memory from its scene
-(:func:`estimate`, printed by ``sphablate run`` and ``scene --check`` within a second), and the memory checked
+(:func:`estimate`, printed by ``sphablate run`` and ``scene --check`` before any work), and the memory checked
 against the machine before any allocation (:func:`check_memory`)."""
 
 import math

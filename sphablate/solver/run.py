@@ -77,7 +77,7 @@ class Run:
         if check_memory:
             resources.check_memory(lat.n_particles, lat.padded_layout[4], len(scene.output.snapshot_times_ns))
         self.sweep = sweep.plan(lat)
-        self.cfg = step_config(scene, lat, mat, self.solid_reflectivity, droplet_absorption)
+        self.cfg = step_config(scene, lat, droplet_absorption)
         nx, ny, nz = lat.shape
         self.particles = state.new_particles(lat.initial_state)
         self.fields = state.new_fields(lat.n_particles)

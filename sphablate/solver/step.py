@@ -87,16 +87,17 @@ STEP_CONFIG_GROUPS = {
 StepConfig = namedtuple("StepConfig", [name for group in STEP_CONFIG_GROUPS.values() for name in group])
 
 
-def step_config(scene, lattice, material, solid_reflectivity, droplet_absorption, serial=True):
+def step_config(scene, lattice, droplet_absorption, serial=True):
     """The :class:`StepConfig` of a scene (resolved: :meth:`sphablate.scene.Scene.resolved`) on its lattice
-    (:class:`~.lattice.Lattice`) with its material, solid reflectivity [1] and droplet absorption [m2/kg]."""
+    (:class:`~.lattice.Lattice`), with the droplets' mass absorption [m2/kg] (0 without plume shielding); the
+    material and the solid reflectivity are the scene's."""
     las, phy, num = scene.laser, scene.physics, scene.numerics
-    rho0 = float(material.density(300.0))
+    rho0 = float(scene.material().density(300.0))
     nx, ny, nz = lattice.shape
     geometry = dict(nx=nx, ny=ny, nz=nz, dimension=lattice.dimension, boundary_layers=lattice.boundary_layers,
                     spacing=lattice.spacing, measure=lattice.particle_measure, area=lattice.column_area,
                     divergence_threshold=0.8 * lattice.dimension, rho0=rho0, m0=rho0 * lattice.particle_measure)
-    laser = dict(wavelength=las.wavelength_nm * 1e-9, solid_reflectivity=solid_reflectivity,
+    laser = dict(wavelength=las.wavelength_nm * 1e-9, solid_reflectivity=scene.solid_reflectivity(),
                  fluence=scene.peak_fluence_J_m2, duration=las.pulse_duration_ns * 1e-9, pulses=las.pulses,
                  period=scene.pulse_period_s, droplet_absorption=droplet_absorption,
                  double_reflection_fraction=scene.double_reflection_fraction)

@@ -7,6 +7,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import pandas as pd
+
+from sphablate.io import load_dataset
+
+from . import ablation, speed_accuracy, stability, uncertainty
 from .ablation import collect_ablation, make_ablation_plan
 from .collect import collect_depths
 from .crater import collect_craters, make_crater_plan
@@ -15,7 +20,7 @@ from .speed_accuracy import collect_speed_accuracy, make_speed_accuracy_plan
 from .stability import make_stability_plan, stability_table
 from .uncertainty import make_uncertainty_plan
 
-__all__ = ["COLLECTORS", "MAIN", "SUB_STUDIES", "all_runs", "make_plans"]
+__all__ = ["COLLECTORS", "MAIN", "REPORT_TABLES", "SUB_STUDIES", "all_runs", "make_plans"]
 
 #: the main study's name among the plans (the default target: runs, depths.nc, metrics.csv, Figs 3-10)
 MAIN = "main"
@@ -39,6 +44,17 @@ COLLECTORS = {
     "stability": lambda plan, run_files, config: stability_table(plan, run_files,
                                                                  config["stability"]["energy_tolerance"]),
     "crater": lambda plan, run_files, config: collect_craters(plan, run_files),
+}
+
+#: report name -> its tables: (the path of its collection, config) -> file name -> table (the ``<name>_tables`` jobs
+#: write them with :func:`sphablate.io.write_tables`; the report notebooks only show them)
+REPORT_TABLES = {
+    "ablation": lambda path, config: ablation.report_tables(
+        load_dataset(path), config["ablation"].get("sensitivity") or {}, config["ablation"].get("claims") or {}),
+    "uncertainty": lambda path, config: uncertainty.report_tables(
+        load_dataset(path), config["uncertainty"].get("claims") or {}),
+    "speed_accuracy": lambda path, config: speed_accuracy.report_tables(load_dataset(path)),
+    "stability": lambda path, config: stability.report_tables(pd.read_csv(path)),
 }
 
 

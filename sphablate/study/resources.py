@@ -31,10 +31,16 @@ RUN_FIXED_SECONDS = 120
 RUN_SETUP_SECONDS = 0.2
 
 
-def run_particles(scene: dict) -> int:
+def _scene(scene) -> Scene:
+    """A scene given as a nested dict (``Run.scene``) validated once, or a :class:`Scene` as it is."""
+    return scene if isinstance(scene, Scene) else Scene.from_dict(scene)
+
+
+def run_particles(scene) -> int:
     """Particles of a run's box (boundary layers included; :func:`sphablate.solver.resources.box_particles`):
-    an upper bound of what it simulates. ``scene`` is a run's scene as a nested dict (``Run.scene``)."""
-    return box_particles(Scene.from_dict(scene))
+    an upper bound of what it simulates. ``scene``: a :class:`Scene` or a run's nested dict (``Run.scene``), as
+    in every function here."""
+    return box_particles(_scene(scene))
 
 
 #: simulated particles per numba thread below which a second thread does not pay in a study: at
@@ -44,26 +50,27 @@ def run_particles(scene: dict) -> int:
 PARTICLES_PER_THREAD = 12000
 
 
-def simulated_particles(scene: dict) -> int:
+def simulated_particles(scene) -> int:
     """Upper estimate of the particles a run simulates (:func:`sphablate.solver.resources.simulated_particles`)."""
-    return _simulated_particles(Scene.from_dict(scene))
+    return _simulated_particles(_scene(scene))
 
 
-def run_threads(scene: dict, max_threads: dict, particles_per_thread: int = PARTICLES_PER_THREAD) -> int:
+def run_threads(scene, max_threads: dict, particles_per_thread: int = PARTICLES_PER_THREAD) -> int:
     """numba threads of one run: one per ``particles_per_thread`` simulated particles
     (:func:`simulated_particles`), at least 1, at most ``max_threads[dimension]`` (config ``threads``:
     ``{1: .., 2: .., 3: ..}``, 'auto' counting as 3D)."""
-    dimension = Scene.from_dict(scene).domain.dimension
+    scene = _scene(scene)
+    dimension = scene.domain.dimension
     limit = int(max_threads.get(3 if dimension == "auto" else dimension, 1))
-    return max(1, min(limit, simulated_particles(scene) // max(1, int(particles_per_thread))))
+    return max(1, min(limit, _simulated_particles(scene) // max(1, int(particles_per_thread))))
 
 
-def run_steps(scene: dict) -> int:
+def run_steps(scene) -> int:
     """Upper estimate of a run's time steps (:func:`sphablate.solver.resources.step_estimate`)."""
-    return step_estimate(Scene.from_dict(scene))
+    return step_estimate(_scene(scene))
 
 
-def run_scenes(run) -> list[dict]:
+def run_scenes(run) -> list[Scene]:
     """The scenes a study run simulates (:class:`sphablate.study.plan.Run`): its scene for a reading; for a
     prediction the column at every spacing of :data:`sphablate.prediction.SPACINGS_UM` (an upper bound: the
     refinement stops where it converges)."""
@@ -71,14 +78,14 @@ def run_scenes(run) -> list[dict]:
 
     from .plan import PREDICTION
 
-    if run.kind != PREDICTION:
-        return [run.scene]
     scene = Scene.from_dict(run.scene)
+    if run.kind != PREDICTION:
+        return [scene]
     depth = column_depth_um(prediction_scene(scene, SPACINGS_UM[0]))
-    return [prediction_scene(scene, dx, depth).data for dx in SPACINGS_UM]
+    return [prediction_scene(scene, dx, depth) for dx in SPACINGS_UM]
 
 
-def run_mem_mb(scene: dict) -> int:
+def run_mem_mb(scene) -> int:
     """Memory [MB] to request for one run, rounded up to 100 MB.
 
     The solver's own estimate of the unreduced box (:func:`sphablate.solver.resources.memory_estimate`,
@@ -87,10 +94,10 @@ def run_mem_mb(scene: dict) -> int:
     """
     from sphablate.solver.resources import estimate
 
-    return int(math.ceil((estimate(Scene.from_dict(scene))["memory_bytes"] / 1e6 + JOB_WRAPPER_MB) / 100) * 100)
+    return int(math.ceil((estimate(_scene(scene))["memory_bytes"] / 1e6 + JOB_WRAPPER_MB) / 100) * 100)
 
 
-def run_runtime_min(scene: dict, threads: int = 1) -> int:
+def run_runtime_min(scene, threads: int = 1) -> int:
     """Wall-time limit [min] to request for one run: 1.5 x the estimate, at least 10 minutes.
 
     estimate = :data:`RUN_FIXED_SECONDS` + particles x steps x :data:`SECONDS_PER_PARTICLE_STEP`
@@ -100,9 +107,11 @@ def run_runtime_min(scene: dict, threads: int = 1) -> int:
     return _limit_min(RUN_FIXED_SECONDS + _work_seconds(scene, threads))
 
 
-def _work_seconds(scene: dict, threads: int) -> float:
-    """Estimated solver time [s] of a run: particles x steps x :data:`SECONDS_PER_PARTICLE_STEP` / threads."""
-    return run_particles(scene) * run_steps(scene) * SECONDS_PER_PARTICLE_STEP / max(1, int(threads))
+def _work_seconds(scene, threads: int) -> float:
+    """Estimated solver time [s] of a run: particles of its box x steps x :data:`SECONDS_PER_PARTICLE_STEP` /
+    threads (the box, not the reduced lattice: a request must not fall short)."""
+    scene = _scene(scene)
+    return box_particles(scene) * step_estimate(scene) * SECONDS_PER_PARTICLE_STEP / max(1, int(threads))
 
 
 def _limit_min(seconds: float) -> int:
@@ -114,7 +123,7 @@ def job_requests(run, max_threads: dict, particles_per_thread: int = PARTICLES_P
     """What the simulate job of a study run (:class:`sphablate.study.plan.Run`) asks for: ``threads`` (the most
     any of its scenes gets, :func:`run_threads`), ``runtime`` [min] (as :func:`run_runtime_min`, the start-up paid
     once for every scene of a prediction's refinement) and ``mem_mb`` (its largest scene's, :func:`run_mem_mb`: the
-    scenes run one after the other)."""
+    scenes run one after the other). Each scene is validated once."""
     scenes = run_scenes(run)
     threads = max(run_threads(scene, max_threads, particles_per_thread) for scene in scenes)
     return {"threads": threads, "mem_mb": max(run_mem_mb(scene) for scene in scenes),

@@ -4,17 +4,12 @@ import functools
 import json
 import os
 
-import pandas as pd
-
 from sphablate import _cache
 from sphablate.io import load_dataset, write_netcdf_atomic, write_tables, write_text_atomic
-from sphablate.study import ablation as _ablation
 from sphablate.study import collect as _collect
 from sphablate.study import config as _config
 from sphablate.study import registry as _registry
 from sphablate.study import resources as _resources
-from sphablate.study import speed_accuracy as _speed_accuracy
-from sphablate.study import stability as _stability
 from sphablate.study import uncertainty as _uncertainty
 
 # every schema violation named by its key path, then the schema's defaults filled in (sphablate.study.config: the
@@ -47,8 +42,7 @@ NUMBA_CACHE = config["numba_cache_dir"]
 # job, local or on a cluster node, parses this file and inherits it), not read from the user; an
 # environment variable, not a param, so a source edit does not re-run finished results
 os.environ.update(SPHABLATE_SOURCE_DIGEST=_cache.source_digest())
-_THREADS = {"1d": 1, "2d": 2, "3d": 2, **config["threads"]}
-THREADS = {int(key[0]): value for key, value in _THREADS.items()}
+THREADS = {int(key[0]): value for key, value in config["threads"].items()}
 PARTICLES_PER_THREAD = config["particles_per_thread"]
 
 
@@ -83,24 +77,11 @@ def write_metrics(input, output, log):
         out.write(table.to_string(index=False) + "\n")
 
 
-def _report_tables(name, input):
-    """The tables of report ``name`` (file name -> table) from the job's input."""
-    if name == "ablation":
-        section = ablation_section()
-        return _ablation.report_tables(
-            load_dataset(input.depths), section.get("sensitivity") or {}, section.get("claims") or {}
-        )
-    if name == "speed_accuracy":
-        return _speed_accuracy.report_tables(load_dataset(input.results))
-    if name == "stability":
-        return _stability.report_tables(pd.read_csv(input.table))
-    return _uncertainty.report_tables(load_dataset(input.uncertainty), uncertainty_section().get("claims") or {})
-
-
 def write_report_tables(name, input, output, log):
-    """The tables of report ``name`` (ablation, uncertainty; see sphablate.io.write_tables) into the directory of
-    ``output``; the notebooks only show them. The log lists what was written."""
-    written = write_tables(_report_tables(name, input), os.path.dirname(output[0]))
+    """The tables of report ``name`` (sphablate.study.registry.REPORT_TABLES, from the job's one input) into the
+    directory of ``output`` (sphablate.io.write_tables); the notebooks only show them. The log lists what was
+    written."""
+    written = write_tables(_registry.REPORT_TABLES[name](input[0], config), os.path.dirname(output[0]))
     with open(log[0], "w") as out:
         out.write("\n".join(str(path) for path in written) + "\n")
 
@@ -144,11 +125,21 @@ def run_request(name):
     return lambda wildcards: _run_requests((wildcards.condition, wildcards.variant, wildcards.tag))[name]
 
 
-def uncertainty_section():
-    """The config's uncertainty section (the uncertainty targets need one)."""
+def uncertainty_plan():
+    """The uncertainty plan (the uncertainty targets need the config's section)."""
     if UNCERTAINTY is None:
         raise ValueError("config has no 'uncertainty:' section (see config/config.yaml and docs/uncertainty.md)")
-    return config["uncertainty"]
+    return UNCERTAINTY
+
+
+def collect_uncertainty_parts(input, output, log):
+    """The part files of the job's ``input.parts`` into uncertainty.nc (sphablate.study.uncertainty), written
+    atomically; the log holds the result's summary."""
+    plan = uncertainty_plan()
+    result = _uncertainty.collect_uncertainty(plan, dict(zip(plan.jobs, input.parts)))
+    write_netcdf_atomic(result, output[0])
+    with open(log[0], "w") as out:
+        out.write(f"{result}\n")
 
 
 def uncertainty_file():

@@ -43,16 +43,14 @@ for _job in UNCERTAINTY.jobs if UNCERTAINTY else []:
 rule uncertainty_collect:
     """Every part into uncertainty.nc: depths per sample, band quantiles, Sobol' indices."""
     input:
-        parts=UNCERTAINTY.part_paths(RESULTS) if UNCERTAINTY else [],
-        cards=[str(card.path) for card in UNCERTAINTY.cards.values()] if UNCERTAINTY else [],
+        parts=lambda wildcards: uncertainty_plan().part_paths(RESULTS),
+        cards=lambda wildcards: [str(card.path) for card in uncertainty_plan().cards.values()],
     output:
         f"{RESULTS}/uncertainty.nc",
     log:
         f"{RESULTS}/logs/uncertainty_collect.log",
-    conda:
-        "../envs/sphablate.yaml"
-    script:
-        "../scripts/uncertainty_collect.py"
+    run:
+        collect_uncertainty_parts(input, output, log)
 
 
 rule uncertainty_tables:

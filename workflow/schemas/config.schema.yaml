@@ -250,9 +250,9 @@ properties:
     description: "at most this many numba threads per run, by domain dimension (Snakemake scales them down to --cores)"
     additionalProperties: false
     properties:
-      1d: {type: integer, minimum: 1}
-      2d: {type: integer, minimum: 1}
-      3d: {type: integer, minimum: 1}
+      1d: {type: integer, minimum: 1, default: 1}
+      2d: {type: integer, minimum: 1, default: 2}
+      3d: {type: integer, minimum: 1, default: 2}
   particles_per_thread:
     type: integer
     minimum: 1

@@ -33,7 +33,7 @@ fluences) in the prediction's geometry and at the spacing the nominal prediction
 (:mod:`sphablate.prediction`: the study's ``full`` prediction at that fluence, a run of this plan,
 :attr:`UncertaintyPlan.runs`), in a column as deep as the sample's own recession bound requires: the
 band and the prediction are one quantity, and the band's discretisation error is the prediction's.
-Runs of one condition go in jobs of at most ``runs_per_job`` (``workflow/rules/uncertainty.smk``);
+Runs of one condition at one fluence go in jobs of at most ``runs_per_job`` (``workflow/rules/uncertainty.smk``);
 each job writes one part file.
 
 Outputs

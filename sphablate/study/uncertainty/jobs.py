@@ -1,5 +1,5 @@
-"""The runs of one uncertainty job: every fluence of its design rows, each a column at its nominal prediction's
-spacing, into one part file."""
+"""The runs of one uncertainty job: its design rows at its fluence, each the prediction's column at the spacing the
+nominal prediction converged at (:func:`sphablate.prediction.run_study_scene`), into one part file."""
 
 from __future__ import annotations
 
