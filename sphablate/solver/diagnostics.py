@@ -1,17 +1,22 @@
 """What a run records while it steps: the depth of each column, the state of the axis surface, the
 temperatures at the probe depths.
 
-Compiled, because a run records a history point hundreds of times (``output.history_interval_ns``,
-default end / 500) and a 1D column spends more time recording than stepping: as NumPy calls from
-Python a record cost 0.38 ms, compiled 0.17 ms (``python benchmarks/bench_solver.py``,
-``history_record_ms``; 2-core AMD EPYC KVM machine, 2026-12-17).
+Compiled, and recorded inside the time loop (:func:`advance_through`): a run records a history point hundreds of
+times (``output.history_interval_ns``, default end / 500), and a short 1D column spent more time going back and
+forth between Python and the kernels for its records than stepping (``python benchmarks/bench_solver.py``,
+``column_run_ms``).
 """
 
 import numpy as np
 from numba import njit
 
+from ..physics.laser import train_intensity
 from .lattice import EJECTED, EVAPORATED
-from .step import surface_reflectivity, surface_temperature
+from .step import OK, advance, surface_reflectivity, surface_temperature
+
+#: the columns of a history row (:func:`history_row`); the temperatures at the probe depths follow them
+HISTORY_FIELDS = ("time", "depth", "surface_temperature", "reflectivity", "intensity", "plume_transmission",
+                  "plume_temperature", "plume_vapour_share")
 
 
 @njit(cache=True)
@@ -77,3 +82,55 @@ def probe_temperatures(cols, layers, nz, T):
             out[b] += T[cols[a] * nz + layers[b]]
         out[b] /= cols.size
     return out
+
+
+@njit(cache=True)
+def history_row(row, cfg, p, particles, fields, columns, clock, axis_cols, axis_entries, probe_layers):
+    """One history point now into ``row`` (:data:`HISTORY_FIELDS`, then the probes): time [s], mean axis depth [m],
+    axis surface temperature [K] and reflectivity, incident intensity [W/m2], the axis plume's transmission [1] (1
+    without plume shielding), vapour temperature [K] and the vapour's share of its optical depth [1] (means over the
+    axis columns, at ``axis_entries`` among the irradiated ones), and the temperatures [K] at the ``probe_layers``."""
+    t = clock.t[()]
+    row[0] = t
+    row[1] = column_depths(axis_cols, cfg.spacing, cfg.nz, particles.state, particles.mfrac, columns.top)[0].mean()
+    row[2], row[3] = axis_surface(axis_cols, axis_entries, cfg, p, particles, fields, columns)
+    row[4] = train_intensity(t, cfg.fluence, cfg.duration, cfg.pulses, cfg.period)
+    n = axis_entries.size
+    for f, values in enumerate((columns.transmission, columns.plume_temperature, columns.vapour_share)):
+        total = 0.0
+        for a in range(n):
+            total += values[axis_entries[a]]
+        row[5 + f] = total / n
+    row[len(HISTORY_FIELDS):] = probe_temperatures(axis_cols, probe_layers, cfg.nz, fields.T)
+
+
+@njit(cache=True)
+def advance_through(stops, caps, records, pauses, k, budget, history, recorded, cfg, p, sp, particles, fields,
+                    stencil, columns, padded, partials, clock, audit, axis_cols, axis_entries, probe_layers):
+    """Step through the output stops from stop ``k`` on, recording the history on the way, for at most ``budget``
+    steps; returns (OK or NON_FINITE, the first stop not yet passed).
+
+    Stop ``k`` is reached at ``stops[k]`` [s] with no step crossing ``caps[k]`` (see :func:`.step.advance`); a stop
+    with ``records[k]`` then writes :func:`history_row` into ``history[recorded]`` (``recorded``, a 0-d count,
+    then grows) unless no time has passed since the last row; after a stop with ``pauses[k]`` (a snapshot: Python
+    takes it) the call returns. One call replaces the Python loop of one kernel call and one record per stop.
+    """
+    first_step = clock.steps[()]
+    while k < stops.size:
+        t_stop = stops[k]
+        if clock.t[()] < t_stop * (1.0 - 1e-14):
+            left = budget - (clock.steps[()] - first_step)
+            if left <= 0:
+                return OK, k
+            code = advance(t_stop, caps[k], left, cfg, p, sp, particles, fields, stencil, columns, padded, partials,
+                           clock, audit)
+            if code != OK or clock.t[()] < t_stop * (1.0 - 1e-14):
+                return code, k
+        n = recorded[()]
+        if records[k] and (n == 0 or clock.t[()] > history[n - 1, 0]):
+            history_row(history[n], cfg, p, particles, fields, columns, clock, axis_cols, axis_entries, probe_layers)
+            recorded[()] = n + 1
+        k += 1
+        if pauses[k - 1]:
+            return OK, k
+    return OK, k

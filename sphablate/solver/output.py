@@ -22,6 +22,7 @@ import numpy as np
 import xarray as xr
 
 from ..io import provenance_attrs
+from .diagnostics import HISTORY_FIELDS
 from .lattice import ACTIVE, BOUNDARY, EJECTED, EVAPORATED
 
 
@@ -131,8 +132,11 @@ def shielding_variables(hist_t, history):
     }
 
 
-def build_dataset(run, hist_t, history, probes, snap_t, snapshots, provenance):
-    """Assemble the Dataset of a finished :class:`~sphablate.solver.run.Run`."""
+def build_dataset(run, history, probes, snap_t, snapshots, provenance):
+    """Assemble the Dataset of a finished :class:`~sphablate.solver.run.Run` from its ``history`` (rows of
+    :func:`.diagnostics.history_row`), probe depths [m], snapshot times [s] and snapshots."""
+    named = dict(zip(HISTORY_FIELDS, history.T))
+    hist_t = named["time"]
     total, pe, evap, pe_layers = run.column_depths()
     mean_total = run.column_depths(run.lattice.irradiated_columns)[0]
     terms, error = energy_audit(run)
@@ -140,15 +144,15 @@ def build_dataset(run, hist_t, history, probes, snap_t, snapshots, provenance):
         "ablation_depth": total.mean(), "ablation_depth_mean": mean_total.mean(), "depth_phase_explosion": pe.mean(),
         "depth_evaporation": evap.mean(), "depth_phase_explosion_layers": pe_layers.mean(),
         "peak_surface_temperature": run.peak_surface_temperature(), "energy_balance_error": error,
-        "depth": history["depth"], "surface_temperature": history["surface_temperature"],
-        "reflectivity": history["reflectivity"], "intensity": history["intensity"],
-        "temperature_probe": np.array(history["probe"]).reshape(len(hist_t), -1),
+        "depth": named["depth"], "surface_temperature": named["surface_temperature"],
+        "reflectivity": named["reflectivity"], "intensity": named["intensity"],
+        "temperature_probe": history[:, len(HISTORY_FIELDS):],
     }
     data = {name: _declared(name, value) for name, value in values.items()}
     for name, value in terms.items():
         data[name] = _var((), value, "J m-2", name.replace("_", " ") + " per irradiated area (energy audit)")
     if run.cfg.plume_shielding:
-        data.update(shielding_variables(hist_t, history))
+        data.update(shielding_variables(hist_t, named))
     coords = {
         # elapsed time since the pulse starts: no CF standard_name/axis, which would demand a reference date
         "time": _var(("time",), hist_t, "s", "simulated time since the start of the pulse: the end of the first "

@@ -1,6 +1,7 @@
 """Run one lattice: build it and the material, step through the output times, collect the results
 (:func:`run_lattice`; which lattice a scene needs is :mod:`.dispatch`'s choice)."""
 
+import contextlib
 import functools
 import math
 import subprocess
@@ -14,13 +15,12 @@ import numpy as np
 from .._version import __version__
 from ..errors import SimulationError, SphablateWarning
 from ..physics import beam, plume
-from ..physics.laser import train_intensity
 from . import diagnostics, output, reduction, resources, state, sweep
 from .lattice import ACTIVE, EJECTED, Lattice
-from .step import OK, advance, step_config, update_properties
+from .step import OK, step_config, update_properties
 
 #: most steps per kernel call (between progress reports)
-STEPS_PER_CALL = 500
+STEPS_PER_CALL = 20_000
 #: particle-steps per kernel call (about a second of work): a large box reports progress after fewer steps
 PARTICLE_STEPS_PER_CALL = 2_000_000
 #: most particles of a column that share the laser energy with laser_absorption: beer_lambert (at
@@ -31,6 +31,7 @@ BEER_LAMBERT_SHARES = 64
 MIN_PARTICLES_PER_THREAD = 2000
 
 
+@functools.cache
 def _git_commit():
     try:
         out = subprocess.run(["git", "rev-parse", "HEAD"], cwd=Path(__file__).parent, capture_output=True,
@@ -99,8 +100,9 @@ class Run:
         update_properties(self.cfg, mat.params, nz, self.particles, self.fields, self.sweep, self.padded)
         # no step: compiles (or loads from the cache) the time loop and every stage it calls, and the
         # kernels the diagnostics call from Python
-        advance(0.0, 0.0, 0, self.cfg, mat.params, self.sweep, self.particles, self.fields, self.stencil, self.columns,
-                self.padded, self.partials, self.clock, self.audit)
+        self.advance_through(np.zeros(1), np.zeros(1), np.zeros(1, np.bool_), np.zeros(1, np.bool_), 0,
+                             np.zeros((1, len(diagnostics.HISTORY_FIELDS) + 1)), np.zeros((), np.int64),
+                             self.probe_layers([0.0]))
         self.record(self.probe_layers([0.0]))
         #: [s] building the run: compiling or loading the kernels, the material, the reductions (not part of
         #: the run's wall time)
@@ -121,12 +123,10 @@ class Run:
         a second (:data:`PARTICLE_STEPS_PER_CALL`), so that progress appears early in every run."""
         return max(1, min(STEPS_PER_CALL, PARTICLE_STEPS_PER_CALL // max(1, self.lattice.n_particles)))
 
-    def advance_to(self, t_stop, progress=None, end_time=None, t_cap=None):
-        """Step until t_stop [s], calling progress(t, end, steps, depth) after every :attr:`steps_per_call` steps.
-
-        No step crosses t_cap [s] (default t_stop: the run stops exactly at t_stop); with a later
-        t_cap the run stops at the end of the first step at or after t_stop.
-        """
+    @contextlib.contextmanager
+    def thread_count(self):
+        """numba's thread count for this run's kernels while in the block (one thread below
+        :data:`MIN_PARTICLES_PER_THREAD` per thread), restored after it."""
         threads = numba.get_num_threads()
         self.threads = max(1, min(threads, self.lattice.n_particles // MIN_PARTICLES_PER_THREAD))
         if self.cfg.serial != (self.threads == 1):  # one thread: plain loops instead of parallel regions
@@ -135,25 +135,41 @@ class Run:
         if switch:
             numba.set_num_threads(self.threads)
         try:
-            self._advance_to(t_stop, t_stop if t_cap is None else t_cap, progress, end_time)
+            yield
         finally:
             if switch:
                 numba.set_num_threads(threads)
 
-    def _advance_to(self, t_stop, t_cap, progress, end_time):
-        while self.time < t_stop * (1.0 - 1e-14):
-            code = advance(t_stop, t_cap, self.steps_per_call, self.cfg, self.material.params, self.sweep,
-                           self.particles, self.fields, self.stencil, self.columns, self.padded, self.partials,
-                           self.clock, self.audit)
-            if code != OK:
-                i = int(self.clock.bad)
-                raise SimulationError(
-                    f"non-finite rate at particle {i} (position {self.lattice.positions[i]} m, "
-                    f"h = {self.particles.h[i]} J/kg, T = {self.fields.T[i]} K, mass fraction "
-                    f"{self.particles.mfrac[i]}) at t = {self.time:.4e} s"
-                )
-            if progress is not None:
-                progress(self.time, end_time or t_stop, self.n_steps, float(self.column_depths()[0].mean()))
+    def advance_through(self, stops, caps, records, pauses, k, history, recorded, probe_layers):
+        """:func:`.diagnostics.advance_through` of this run from stop ``k`` for :attr:`steps_per_call` steps: the
+        first stop not yet passed (a non-finite rate raises :class:`~sphablate.errors.SimulationError`)."""
+        code, k = diagnostics.advance_through(
+            stops, caps, records, pauses, k, self.steps_per_call, history, recorded, self.cfg, self.material.params,
+            self.sweep, self.particles, self.fields, self.stencil, self.columns, self.padded, self.partials,
+            self.clock, self.audit, self.lattice.axis_columns, self._axis_entries, probe_layers)
+        if code != OK:
+            i = int(self.clock.bad)
+            raise SimulationError(
+                f"non-finite rate at particle {i} (position {self.lattice.positions[i]} m, "
+                f"h = {self.particles.h[i]} J/kg, T = {self.fields.T[i]} K, mass fraction "
+                f"{self.particles.mfrac[i]}) at t = {self.time:.4e} s"
+            )
+        return k
+
+    def advance_to(self, t_stop, progress=None, end_time=None, t_cap=None):
+        """Step until t_stop [s], calling progress(t, end, steps, depth) after every :attr:`steps_per_call` steps.
+
+        No step crosses t_cap [s] (default t_stop: the run stops exactly at t_stop); with a later
+        t_cap the run stops at the end of the first step at or after t_stop.
+        """
+        none = np.zeros(1, np.bool_)
+        with self.thread_count():
+            while self.time < t_stop * (1.0 - 1e-14):
+                self.advance_through(np.array([t_stop]), np.array([t_stop if t_cap is None else t_cap]), none, none,
+                                     0, np.zeros((1, len(diagnostics.HISTORY_FIELDS))), np.zeros((), np.int64),
+                                     np.zeros(0, np.int64))
+                if progress is not None:
+                    progress(self.time, end_time or t_stop, self.n_steps, float(self.column_depths()[0].mean()))
 
     # ----------------------------------------------------------------- diagnostics
     def column_depths(self, columns=None):
@@ -199,18 +215,13 @@ class Run:
                                               self.fields.T)
 
     def record(self, probe_layers):
-        """One history point now: time [s], mean axis depth [m], axis surface temperature [K] and
-        reflectivity, incident intensity [W/m2], temperatures [K] at the ``probe_layers``, the axis plume's
-        transmission [1] (1 without plume shielding), vapour temperature [K] and the vapour's share of its optical
-        depth [1]."""
-        cfg = self.cfg
-        Ts, R = self.axis_surface()
-        return (self.time, float(self.column_depths()[0].mean()), Ts, R,
-                train_intensity(self.time, cfg.fluence, cfg.duration, cfg.pulses, cfg.period),
-                diagnostics.probe_temperatures(self.lattice.axis_columns, probe_layers, cfg.nz, self.fields.T),
-                *(float(x[self._axis_entries].mean()) for x in (self.columns.transmission,
-                                                                self.columns.plume_temperature,
-                                                                self.columns.vapour_share)))
+        """One history point now (:func:`.diagnostics.history_row`): time [s], mean axis depth [m], axis surface
+        temperature [K] and reflectivity, incident intensity [W/m2], the axis plume's transmission [1], vapour
+        temperature [K] and share of the optical depth [1], then the temperatures [K] at the ``probe_layers``."""
+        row = np.empty(len(diagnostics.HISTORY_FIELDS) + len(probe_layers))
+        diagnostics.history_row(row, self.cfg, self.material.params, self.particles, self.fields, self.columns,
+                                self.clock, self.lattice.axis_columns, self._axis_entries, probe_layers)
+        return row
 
     def enthalpy_inventory(self):
         """sum m_i h_i over particles still in the target [J per unit lateral measure]."""
@@ -308,22 +319,27 @@ def run_lattice(scene, progress=None, check_memory=True, auto=None, notes=()):
     marks = pulse_marks(scene)
     _, snap_t, stops = output_schedule(end, scene.history_interval_s,
                                        [t * 1e-9 for t in scene.output.snapshot_times_ns], marks)
+    times = np.array([t for t, _, _ in stops])
+    records = np.array([is_history for _, is_history, _ in stops], dtype=np.bool_)
+    pauses = np.array([is_snapshot for _, _, is_snapshot in stops], dtype=np.bool_)
+    # a history alone does not shorten a step: it is recorded at the end of the first step at or after its time;
+    # snapshots, the end and a train's marks are reached exactly (a stop's cap: the next such time)
     exact = [t for t, is_history, is_snapshot in stops if is_snapshot or t == end or t in marks]
-    names = ("time", "depth", "surface_temperature", "reflectivity", "intensity", "probe", "plume_transmission",
-             "plume_temperature", "plume_vapour_share")
-    history = {name: [] for name in names}
+    caps = np.array([t if (is_snapshot or t == end or t in marks) else next(x for x in exact if x >= t)
+                     for t, is_history, is_snapshot in stops])
     probe_layers = run.probe_layers(probes)
+    history = np.full((int(records.sum()), len(diagnostics.HISTORY_FIELDS) + probes.size), np.nan)
+    recorded = np.zeros((), np.int64)
     snapshots = []
-    for t_stop, is_history, is_snapshot in stops:
-        # a history alone does not shorten a step: it is recorded at the end of the first step at or
-        # after its time; snapshots and the end are reached exactly
-        hard = is_snapshot or t_stop == end or t_stop in marks
-        run.advance_to(t_stop, progress, end, t_cap=t_stop if hard else next(t for t in exact if t >= t_stop))
-        if is_history and (not history["time"] or run.time > history["time"][-1]):
-            for name, value in zip(names, run.record(probe_layers)):
-                history[name].append(value)
-        if is_snapshot:
-            snapshots.append(run.snapshot())
+    k = 0
+    with run.thread_count():
+        while k < len(stops):
+            k = run.advance_through(times, caps, records, pauses, k, history, recorded, probe_layers)
+            if k and pauses[k - 1] and len(snapshots) < pauses[:k].sum():
+                snapshots.append(run.snapshot())
+            if progress is not None:
+                progress(run.time, end, run.n_steps, float(run.column_depths()[0].mean()))
+    history = history[:int(recorded)]
     wall = time.perf_counter() - start - run.compile_time_s
     if run.depth_limited_by_box:
         note = (f"the removal front reached the bottom of the simulated box ({run.reduction.size_um[-1]:g} um "
@@ -334,7 +350,7 @@ def run_lattice(scene, progress=None, check_memory=True, auto=None, notes=()):
         notes.append(note)
     provenance = {"sphablate_version": __version__, "git_commit": _git_commit(), "wall_time_s": wall,
                   "compile_time_s": run.compile_time_s, "threads": run.threads, "warnings": "\n".join(notes)}
-    ds = output.build_dataset(run, np.asarray(history.pop("time")), history, probes, snap_t, snapshots, provenance)
+    ds = output.build_dataset(run, history, probes, snap_t, snapshots, provenance)
     if marks:
         ds = ds.assign(output.train_variables(ds, scene))
         ds.attrs["warnings"] = "\n".join(filter(None, [ds.attrs["warnings"], *train_notes(ds, run)]))
