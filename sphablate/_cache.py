@@ -9,50 +9,48 @@ and lets concurrent jobs of a workflow share one compile. An explicit
 folder (default: ``$XDG_CACHE_HOME/sphablate`` or ``~/.cache/sphablate``).
 """
 
-import ast
 import hashlib
 import os
+import re
 import sys
 from pathlib import Path
 
-def _jitted(tree) -> bool:
-    """True when a module's syntax tree decorates a function with numba's ``njit`` (bare or called)."""
-    for node in ast.walk(tree):
-        for decorator in getattr(node, "decorator_list", ()):
-            target = decorator.func if isinstance(decorator, ast.Call) else decorator
-            if getattr(target, "id", getattr(target, "attr", None)) == "njit":
-                return True
-    return False
+#: a function decorated with numba's njit (bare or called)
+_JITTED = re.compile(r"^\s*@njit\b", re.MULTILINE)
+#: a ``from X import a, b`` statement (parenthesised over several lines or not): dots, module, names
+_IMPORT_FROM = re.compile(r"^\s*from\s+(\.*)([\w.]*)\s+import\s+(\([^)]*\)|[^\n]+)", re.MULTILINE)
 
 
-def _imported(path, node, modules):
-    """The package's modules (paths relative to its folder) an ``import from`` statement in ``path`` reads."""
-    if node.level:
-        base = path.parent.joinpath(*[".."] * (node.level - 1), *(node.module or "").split("."))
-    elif (node.module or "").startswith("sphablate."):
-        base = Path(*node.module.split(".")[1:])
+def _imported(path, dots, module, names, modules):
+    """The package's modules (paths relative to its folder) that ``from <dots><module> import <names>`` in
+    ``path`` reads."""
+    if dots:
+        base = path.parent.joinpath(*[".."] * (len(dots) - 1), *module.split(".") if module else ())
+    elif module.startswith("sphablate."):
+        base = Path(*module.split(".")[1:])
     else:
         return []
     base = Path(os.path.normpath(base))
-    found = [base.with_suffix(".py")] if node.module else []
-    found += [base / f"{alias.name}.py" for alias in node.names]
-    return [module for module in found if module in modules]
+    found = [base.with_suffix(".py")] if module else []
+    found += [base / f"{name.split(' as ')[0].strip()}.py" for name in names.strip("()").split(",") if name.strip()]
+    return [m for m in found if m in modules]
 
 
 def kernel_sources(root=None):
     """The package's files numba compiles or takes constants from: every module with an ``@njit`` function and
     every module of the package they import from (transitively), as paths relative to ``root`` (default: the
-    package folder). An edit anywhere else (the runner, the study, a figure) keeps the compiled kernels."""
+    package folder). An edit anywhere else (the runner, the study, a figure) keeps the compiled kernels. Read with
+    regular expressions, not parsed (every ``import sphablate`` computes it: ~10 ms, not the ~200 ms of ``ast``)."""
     root = Path(root or Path(__file__).parent)
-    trees = {path.relative_to(root): ast.parse(path.read_text()) for path in root.rglob("*.py")}
-    todo = [path for path, tree in trees.items() if _jitted(tree)]
+    texts = {path.relative_to(root): path.read_text() for path in root.rglob("*.py")}
+    todo = [path for path, text in texts.items() if _JITTED.search(text)]
     seen = set()
     while todo:
         path = todo.pop()
         if path not in seen:
             seen.add(path)
-            todo += [module for node in ast.walk(trees[path]) if isinstance(node, ast.ImportFrom)
-                     for module in _imported(path, node, trees)]
+            todo += [m for dots, module, names in _IMPORT_FROM.findall(texts[path])
+                     for m in _imported(path, dots, module, names, texts)]
     return sorted(seen)
 
 

@@ -150,14 +150,17 @@ def _cmd_scene(args: argparse.Namespace) -> int:
 
 
 def _set_threads(n: int) -> None:
-    """Set numba's thread count after checking 1 <= n <= numba.config.NUMBA_NUM_THREADS."""
+    """Run on exactly n numba threads (no measured choice) after checking 1 <= n <= numba.config.NUMBA_NUM_THREADS."""
     import numba
+
+    from sphablate.solver import threads
 
     limit = numba.config.NUMBA_NUM_THREADS
     if not 1 <= n <= limit:
         raise InputError(f"--threads {n}: must be between 1 and {limit} "
                          "(numba.config.NUMBA_NUM_THREADS)")
     numba.set_num_threads(n)
+    threads.set_thread_choice(n)
 
 
 def _check_output(output: str, scene_path: str | None) -> None:
@@ -488,7 +491,9 @@ def _add_scene_arguments(parser: argparse.ArgumentParser) -> None:
                         "defaults; see `sphablate scene --defaults`)")
     parser.add_argument("--set", action="append", default=[], type=_assignment, metavar="KEY=VALUE", help=_SET_HELP)
     parser.add_argument("--threads", type=int, metavar="N",
-                        help="numba threads, 1 <= N <= NUMBA_NUM_THREADS (default: numba's)")
+                        help="exactly N numba threads, 1 <= N <= NUMBA_NUM_THREADS (default: auto, the faster of 1 "
+                             "and numba's count, measured on the run's own steps as it goes: right on an idle and "
+                             "on a busy machine)")
 
 
 def _input_errors() -> tuple[type[BaseException], ...]:

@@ -178,11 +178,48 @@ def test_pulses_close_together_heat_each_other():
 
 def test_the_step_between_pulses_does_not_cross_a_pulse():
     """A large step cap between pulses changes nothing while a pulse is on: same depths within 1 %."""
-    small = quiet(scene(**{**TRAIN_COLUMN, "numerics.max_time_step_between_pulses_s": None,
-                           "laser.pulses": 2, "laser.repetition_rate_kHz": 1e5}))
-    large = quiet(scene(**TRAIN_COLUMN, **{"laser.pulses": 2, "laser.repetition_rate_kHz": 1e5}))
+    small = quiet(scene(**{**TRAIN_COLUMN, "numerics.max_time_step_between_pulses_s": 5e-12,
+                           "numerics.dark_time_stepping": "explicit", "laser.pulses": 2,
+                           "laser.repetition_rate_kHz": 1e5}))
+    large = quiet(scene(**TRAIN_COLUMN, **{"numerics.dark_time_stepping": "explicit", "laser.pulses": 2,
+                                           "laser.repetition_rate_kHz": 1e5}))
     assert large.attrs["n_steps"] < 0.6 * small.attrs["n_steps"]  # the dark time's steps: 10 us at 5 ps or 1 ns
     assert np.allclose(large["depth_after_pulse"], small["depth_after_pulse"], rtol=0.01)
+
+
+# 1064 nm, 10 ns, 5 J/cm2 on a 20 um column at 0.1 um: the surface melts and a little evaporates each pulse
+DARK_COLUMN = {"laser.wavelength_nm": 1064, "laser.pulse_duration_ns": 10.0, "laser.fluence_J_cm2": 5.0,
+               "domain.dimension": 1, "domain.size_um": [20.0], "domain.spacing_um": 0.1}
+
+
+def _train(pulses, rate_kHz, **numerics):
+    return quiet(scene(**DARK_COLUMN, **{"laser.pulses": pulses, "laser.repetition_rate_kHz": rate_kHz,
+                                         "numerics.end_time_ns": (pulses - 1) / rate_kHz * 1e6 + 10.0,
+                                         **{f"numerics.{key}": value for key, value in numerics.items()}}))
+
+
+def test_the_dark_time_of_a_common_repetition_rate_costs_little():
+    """Two pulses 100 us apart (10 kHz) take under 3x the steps of one pulse (stepped explicitly at the in-pulse
+    cap the gap alone would take 2e7 steps) and give each pulse the single pulse's depth within 1 %."""
+    single = quiet(scene(**DARK_COLUMN))
+    train = _train(2, 10.0)
+    assert train.attrs["n_steps"] < 3 * single.attrs["n_steps"]
+    assert np.allclose(train["depth_per_pulse"], float(single["ablation_depth"]), rtol=0.01)
+    assert abs(float(train["energy_balance_error"])) < 1e-10
+    assert float(train["surface_temperature_before_pulse"][1]) < 301.0
+
+
+def test_implicit_dark_steps_agree_with_the_fully_stepped_train():
+    """Three pulses 10 us apart (100 kHz), where the residual heat raises each pulse's depth: the implicit dark
+    time against the explicit one at the stability limit of the heat equation (no cap between the pulses):
+    depths within 1 %, the energy audit closed in both, 20x fewer steps."""
+    implicit = _train(3, 100.0)
+    explicit = _train(3, 100.0, dark_time_stepping="explicit")
+    assert np.allclose(implicit["depth_after_pulse"], explicit["depth_after_pulse"], rtol=0.01)
+    assert float(explicit["depth_per_pulse"][2]) > 1.02 * float(explicit["depth_per_pulse"][0])  # heat carried over
+    assert implicit.attrs["n_steps"] * 20 < explicit.attrs["n_steps"]
+    for ds in (implicit, explicit):
+        assert abs(float(ds["energy_balance_error"])) < 1e-10
 
 
 # ------------------------------------------------------------------ cards and the crater study

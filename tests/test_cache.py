@@ -1,6 +1,7 @@
 """The compiled kernels' cache key: the sources numba compiles, and nothing else."""
 
 import ast
+import os
 import shutil
 from pathlib import Path
 
@@ -9,11 +10,27 @@ from sphablate import _cache
 PACKAGE = Path(_cache.__file__).parent
 
 
+def _jitted(path) -> bool:
+    """An independent reading (the syntax tree, not the key's regular expressions): a function decorated njit."""
+    for node in ast.walk(ast.parse(path.read_text())):
+        for decorator in getattr(node, "decorator_list", ()):
+            target = decorator.func if isinstance(decorator, ast.Call) else decorator
+            if getattr(target, "id", getattr(target, "attr", None)) == "njit":
+                return True
+    return False
+
+
 def test_the_key_covers_every_jitted_module_and_what_it_imports():
     sources = {str(path) for path in _cache.kernel_sources()}
     for path in PACKAGE.rglob("*.py"):
-        if _cache._jitted(ast.parse(path.read_text())):
+        if _jitted(path):
             assert str(path.relative_to(PACKAGE)) in sources, path
+        for node in ast.walk(ast.parse(path.read_text())) if str(path.relative_to(PACKAGE)) in sources else ():
+            if isinstance(node, ast.ImportFrom) and node.level and node.module:  # what a kernel module imports
+                target = path.parent.joinpath(*[".."] * (node.level - 1), *node.module.split("."))
+                module = Path(os.path.normpath(target)).with_suffix(".py").relative_to(PACKAGE)
+                if (PACKAGE / module).is_file():
+                    assert str(module) in sources, (path, module)
     # what the kernels read: property laws, removal, constants, the particle states, the time loop
     for name in ("physics/thermo.py", "physics/constants.py", "solver/lattice.py", "solver/step.py",
                  "solver/diagnostics.py", "materials/material.py"):

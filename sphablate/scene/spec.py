@@ -97,8 +97,14 @@ SPEC: dict[str, Any] = {
                                  Number(0, low_open=True, unit="s")),
         "max_time_step_between_pulses_s": Param(
             None, "upper bound of the time step while no pulse is on (between the pulses of a train, after the "
-            "last); null: max_time_step_s. The other step limits (temperature change, mass loss, diffusion) "
-            "still hold", Number(0, low_open=True, unit="s", nullable=True)),
+            "last); null: none, the other step limits (temperature change, mass loss, the diffusion limit of the "
+            "explicit update) set it", Number(0, low_open=True, unit="s", nullable=True)),
+        "dark_time_stepping": Param(
+            "implicit", "the time between the pulses of a train once the surface has solidified: implicit (backward-"
+            "Euler steps of the same conduction, growing through the gap, exact to the energy audit: two pulses at "
+            "10 kHz cost a few hundred steps more than one; 1D columns with the open surface and no plume "
+            "shielding, elsewhere explicit) or explicit (every step explicit, at most "
+            "max_time_step_between_pulses_s)", Choice("implicit", "explicit")),
         "max_temperature_change_K": Param(30, "largest temperature change per step",
                                           Number(0, low_open=True, unit="K")),
         "max_mass_loss_fraction": Param(1.0e-3, "largest mass fraction a particle loses per step",

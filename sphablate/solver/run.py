@@ -15,7 +15,7 @@ import numpy as np
 from .._version import __version__
 from ..errors import SimulationError, SphablateWarning
 from ..physics import beam, plume
-from . import diagnostics, output, reduction, resources, state, sweep
+from . import diagnostics, output, reduction, resources, state, sweep, threads
 from .lattice import ACTIVE, EJECTED, Lattice
 from .step import OK, step_config, update_properties
 
@@ -26,10 +26,6 @@ PARTICLE_STEPS_PER_CALL = 2_000_000
 #: most particles of a column that share the laser energy with laser_absorption: beer_lambert (at
 #: alpha >= 4e7 1/m the light falls below 1e-12 within 0.7 um, 28 particles at 0.025 um)
 BEER_LAMBERT_SHARES = 64
-#: below this many particles a step is too short to share: run single-threaded (results are
-#: identical for any thread count; waking threads costs more than it saves, badly so on a busy machine)
-MIN_PARTICLES_PER_THREAD = 2000
-
 
 @functools.cache
 def _git_commit():
@@ -124,29 +120,30 @@ class Run:
         return max(1, min(STEPS_PER_CALL, PARTICLE_STEPS_PER_CALL // max(1, self.lattice.n_particles)))
 
     @contextlib.contextmanager
-    def thread_count(self):
-        """numba's thread count for this run's kernels while in the block (one thread below
-        :data:`MIN_PARTICLES_PER_THREAD` per thread), restored after it."""
-        threads = numba.get_num_threads()
-        self.threads = max(1, min(threads, self.lattice.n_particles // MIN_PARTICLES_PER_THREAD))
-        if self.cfg.serial != (self.threads == 1):  # one thread: plain loops instead of parallel regions
-            self.cfg = self.cfg._replace(serial=self.threads == 1)
-        switch = self.threads != threads  # setting the count costs ~10 us: only when it changes
+    def thread_count(self, threads):
+        """numba's thread count ``threads`` for this run's kernels while in the block (one thread: plain loops instead
+        of parallel regions), restored after it."""
+        before = numba.get_num_threads()
+        self.threads = threads
+        if self.cfg.serial != (threads == 1):
+            self.cfg = self.cfg._replace(serial=threads == 1)
+        switch = threads != before  # setting the count costs ~10 us: only when it changes
         if switch:
-            numba.set_num_threads(self.threads)
+            numba.set_num_threads(threads)
         try:
             yield
         finally:
             if switch:
-                numba.set_num_threads(threads)
+                numba.set_num_threads(before)
 
-    def advance_through(self, stops, caps, records, pauses, k, history, recorded, probe_layers):
-        """:func:`.diagnostics.advance_through` of this run from stop ``k`` for :attr:`steps_per_call` steps: the
-        first stop not yet passed (a non-finite rate raises :class:`~sphablate.errors.SimulationError`)."""
+    def advance_through(self, stops, caps, records, pauses, k, history, recorded, probe_layers, steps=None):
+        """:func:`.diagnostics.advance_through` of this run from stop ``k`` for ``steps`` steps (default
+        :attr:`steps_per_call`): the first stop not yet passed (a non-finite rate raises
+        :class:`~sphablate.errors.SimulationError`)."""
         code, k = diagnostics.advance_through(
-            stops, caps, records, pauses, k, self.steps_per_call, history, recorded, self.cfg, self.material.params,
-            self.sweep, self.particles, self.fields, self.stencil, self.columns, self.padded, self.partials,
-            self.clock, self.audit, self.lattice.axis_columns, self._axis_entries, probe_layers)
+            stops, caps, records, pauses, k, steps or self.steps_per_call, history, recorded, self.cfg,
+            self.material.params, self.sweep, self.particles, self.fields, self.stencil, self.columns, self.padded,
+            self.partials, self.clock, self.audit, self.lattice.axis_columns, self._axis_entries, probe_layers)
         if code != OK:
             i = int(self.clock.bad)
             raise SimulationError(
@@ -163,7 +160,8 @@ class Run:
         t_cap the run stops at the end of the first step at or after t_stop.
         """
         none = np.zeros(1, np.bool_)
-        with self.thread_count():
+        chooser = threads.ThreadChooser(self.lattice.n_particles, self.steps_per_call, threads.thread_choice())
+        with self.thread_count(chooser.counts[-1]):
             while self.time < t_stop * (1.0 - 1e-14):
                 self.advance_through(np.array([t_stop]), np.array([t_stop if t_cap is None else t_cap]), none, none,
                                      0, np.zeros((1, len(diagnostics.HISTORY_FIELDS))), np.zeros((), np.int64),
@@ -332,13 +330,17 @@ def run_lattice(scene, progress=None, check_memory=True, auto=None, notes=()):
     recorded = np.zeros((), np.int64)
     snapshots = []
     k = 0
-    with run.thread_count():
-        while k < len(stops):
-            k = run.advance_through(times, caps, records, pauses, k, history, recorded, probe_layers)
-            if k and pauses[k - 1] and len(snapshots) < pauses[:k].sum():
-                snapshots.append(run.snapshot())
-            if progress is not None:
-                progress(run.time, end, run.n_steps, float(run.column_depths()[0].mean()))
+    chooser = threads.ThreadChooser(run.lattice.n_particles, run.steps_per_call)
+    while k < len(stops):
+        count, steps = chooser.next()
+        before, started = run.n_steps, time.perf_counter()
+        with run.thread_count(count):
+            k = run.advance_through(times, caps, records, pauses, k, history, recorded, probe_layers, steps)
+        chooser.observe(count, run.n_steps - before, time.perf_counter() - started)
+        if k and pauses[k - 1] and len(snapshots) < pauses[:k].sum():
+            snapshots.append(run.snapshot())
+        if progress is not None:
+            progress(run.time, end, run.n_steps, float(run.column_depths()[0].mean()))
     history = history[:int(recorded)]
     wall = time.perf_counter() - start - run.compile_time_s
     if run.depth_limited_by_box:
@@ -349,7 +351,8 @@ def run_lattice(scene, progress=None, check_memory=True, auto=None, notes=()):
         warnings.warn(note, SphablateWarning, stacklevel=3)
         notes.append(note)
     provenance = {"sphablate_version": __version__, "git_commit": _git_commit(), "wall_time_s": wall,
-                  "compile_time_s": run.compile_time_s, "threads": run.threads, "warnings": "\n".join(notes)}
+                  "compile_time_s": run.compile_time_s, "threads": chooser.most_used,
+                  "thread_choice": str(threads.thread_choice()), "warnings": "\n".join(notes)}
     ds = output.build_dataset(run, history, probes, snap_t, snapshots, provenance)
     if marks:
         ds = ds.assign(output.train_variables(ds, scene))

@@ -41,7 +41,9 @@ the stencil reach), :func:`update_properties` (1), :func:`surface_rates` (3, at 
 :func:`deposit` (3, over [t, t + dt]), :func:`update_enthalpy` and
 :func:`collect_columns` (5 and the boundary sink), :func:`evaporate` and
 :func:`phase_explosion` (5: removal, the surface temperature peak), :func:`plume_update` (with
-``physics.plume_shielding``: the removed material's transmission for the next step), :func:`tick`.
+``physics.plume_shielding``: the removed material's transmission for the next step), :func:`tick`. Between the
+pulses of a train, once the surface has solidified, a step is instead one implicit cool-down step
+(:mod:`.dark`, ``numerics.dark_time_stepping: implicit``).
 The parallel stages loop over lattice columns and leave per-column results in
 :class:`~.state.ColumnPartials`, reduced serially in column order, so results do not
 depend on the number of threads.
@@ -60,6 +62,7 @@ from ..physics.plume import expand_plume, vapour_optical_depth
 from ..physics.removal import ejection_velocity, evaporation_flux
 from ..physics.roughness import rough_reflectivity
 from ..physics.thermo import conductivity, density, heat_capacity, metal_conductivity, temperature
+from .dark import dark_step, relaxed
 from .lattice import ACTIVE, BOUNDARY, EJECTED, EVAPORATED
 from .sweep import conduction, copy_mirror_ghosts, diffusion_may_limit
 
@@ -79,7 +82,7 @@ STEP_CONFIG_GROUPS = {
     # the physics and numerics switches, and serial: plain loops instead of parallel regions (one thread)
     "switches": ("fresnel", "evaporation", "phase_explosion", "heat_loss", "lattice_density", "voxel",
                  "interval_pairs", "beer_lambert", "mirror_surface", "extrapolated_surface", "plume_shielding",
-                 "held_front", "serial"),
+                 "held_front", "implicit_dark", "serial"),
     # the largest step [s] in a pulse and between pulses, temperature change [K] and mass fraction [1] per step
     "limits": ("max_dt", "max_dT", "max_mass_fraction", "max_dt_dark"),
 }
@@ -108,10 +111,11 @@ def step_config(scene, lattice, droplet_absorption, serial=True):
         interval_pairs=phy.dielectric_transition and phy.dielectric_transition_pairs == "interval",
         beer_lambert=num.laser_absorption == "beer_lambert", mirror_surface=num.free_surface == "mirror",
         extrapolated_surface=num.surface_temperature == "extrapolated", plume_shielding=phy.plume_shielding,
-        held_front=num.phase_explosion_front == "held", serial=serial)
+        held_front=num.phase_explosion_front == "held", implicit_dark=num.dark_time_stepping == "implicit",
+        serial=serial)
     limits = dict(max_dt=num.max_time_step_s, max_dT=num.max_temperature_change_K,
                   max_mass_fraction=num.max_mass_loss_fraction,
-                  max_dt_dark=num.max_time_step_between_pulses_s or num.max_time_step_s)
+                  max_dt_dark=num.max_time_step_between_pulses_s or math.inf)
     return StepConfig(**geometry, **laser, **switches, **limits)
 
 #: enthalpy [J/kg] below which a particle counts as untouched (~1e-9 K): layers
@@ -771,6 +775,13 @@ def advance(t_stop, t_cap, max_steps, cfg, p, sp, particles, fields, stencil, co
         depth = working_depth(cfg, sp, columns, clock)
         update_properties(cfg, p, depth, particles, fields, sp, padded)
         surface_rates(t, cfg, p, particles, fields, stencil, columns)
+        if cfg.implicit_dark and relaxed(t, cfg, p, particles, fields, columns):  # cooling between pulses
+            update_properties(cfg, p, cfg.nz, particles, fields, sp, padded)
+            dt = dark_step(t, t_cap, cfg, p, stencil, particles, fields, columns, clock, audit)
+            initial_heated_depth(cfg, particles, clock)
+            tick(clock, t + dt)
+            steps += 1
+            continue
         dt = step_bound(t, t_cap, cfg, columns)
         with_conductance = diffusion_may_limit(dt, cfg.m0, depth, sp, particles, fields,
                                                p.dielectric_conductivity if cfg.interval_pairs else math.inf,
