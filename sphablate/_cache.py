@@ -90,9 +90,9 @@ def configure_numba_cache():
     return folder
 
 
-#: measured first compilation of the solver's kernels on this project's 2-core machine (numba 0.68): 87 s of an
-#: 90 s first `sphablate run` of a 1D scene from an empty cache, idle AMD EPYC, 2026-12-18 [s]
-COMPILE_SECONDS = 90
+#: measured first compilation of the solver's kernels on this project's 2-core machine (numba 0.68): 114-115 s of
+#: the first `sphablate run` of a 1D scene from an empty cache, idle AMD EPYC KVM, 2026-12-18 (three compiles) [s]
+COMPILE_SECONDS = 115
 
 
 def solver_is_compiled(folder=None):

@@ -10,9 +10,11 @@ depth capped by the box) are printed as ``sphablate: warning:`` lines.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import math
 import signal
 import sys
+import threading
 import time
 import warnings
 from pathlib import Path
@@ -175,14 +177,33 @@ def _check_output(output: str, scene_path: str | None) -> None:
     check_writable(output)
 
 
-def _say_if_compiling() -> None:
-    """Say so, with the expected time, when this run will compile the kernels (the first for these sources)."""
+@contextlib.contextmanager
+def _compile_notice(every_s: float = 15.0):
+    """When this run will compile the kernels (the first for these sources): say so with the expected time, then
+    every ``every_s`` how long it has taken, until the kernels are in the cache or the block ends."""
     from sphablate import _cache
 
-    if not _cache.solver_is_compiled():
-        print(f"sphablate: compiling the solver for this version of the sources (first run only, about "
-              f"{_cache.COMPILE_SECONDS} s on a 2-core machine; then cached in {_cache.configure_numba_cache()})",
-              file=sys.stderr, flush=True)
+    if _cache.solver_is_compiled():
+        yield
+        return
+    print(f"sphablate: compiling the solver for this version of the sources (first run only, about "
+          f"{_cache.COMPILE_SECONDS} s on a 2-core machine; then cached in {_cache.configure_numba_cache()})",
+          file=sys.stderr, flush=True)
+    done = threading.Event()
+    started = time.monotonic()
+
+    def tick():
+        while not done.wait(every_s) and not _cache.solver_is_compiled():
+            print(f"sphablate: compiling the solver: {time.monotonic() - started:.0f} s of about "
+                  f"{_cache.COMPILE_SECONDS} s", file=sys.stderr, flush=True)
+
+    ticker = threading.Thread(target=tick, daemon=True)
+    ticker.start()
+    try:
+        yield
+    finally:
+        done.set()
+        ticker.join()
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
@@ -195,10 +216,10 @@ def _cmd_run(args: argparse.Namespace) -> int:
     _check_output(args.output, args.scene)
     if not args.quiet:
         _say_estimate(scene)
-        _say_if_compiling()
     progress = None if args.quiet else Progress(sys.stderr)
     try:
-        ds = simulate(scene, progress=progress, check_memory=not args.ignore_memory_limit)
+        with contextlib.nullcontext() if args.quiet else _compile_notice():
+            ds = simulate(scene, progress=progress, check_memory=not args.ignore_memory_limit)
     finally:
         if progress is not None:
             progress.close()
@@ -238,8 +259,8 @@ def _cmd_predict(args: argparse.Namespace) -> int:
 
     if args.output is not None:
         _check_output(args.output, args.scene)
-    _say_if_compiling()
-    result = predict(scene, log=lambda text: print(f"sphablate: {text}", file=sys.stderr, flush=True))
+    with _compile_notice():
+        result = predict(scene, log=lambda text: print(f"sphablate: {text}", file=sys.stderr, flush=True))
     if args.output is not None:
         write_netcdf_atomic(result.dataset, args.output)
     if args.json:

@@ -452,3 +452,24 @@ def test_progress_reports_every_run_of_a_sequence():
             progress(k * 1e-9, 10e-9, k, 0.0)
     lines = stream.getvalue().splitlines()
     assert len(lines) == 30 and sum(line.startswith("100%") for line in lines) == 3
+
+
+def test_a_first_compile_says_so_and_how_long_it_has_taken(monkeypatch, capsys):
+    """A cold cache: the estimate first, then elapsed-time lines until the kernels are in the cache."""
+    import time
+
+    from sphablate import _cache, cli
+
+    state = {"compiled": False}
+    monkeypatch.setattr(_cache, "solver_is_compiled", lambda folder=None: state["compiled"])
+    with cli._compile_notice(every_s=0.02):
+        time.sleep(0.3)
+        state["compiled"] = True
+        time.sleep(0.1)
+    lines = capsys.readouterr().err.splitlines()
+    assert f"about {_cache.COMPILE_SECONDS} s" in lines[0]
+    ticks = [line for line in lines[1:] if line.startswith("sphablate: compiling the solver: ")]
+    assert ticks and len(ticks) == len(lines) - 1  # nothing else, and no tick once compiled
+    with cli._compile_notice(every_s=0.02):  # a warm cache: nothing said
+        time.sleep(0.05)
+    assert capsys.readouterr().err == ""

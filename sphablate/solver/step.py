@@ -330,9 +330,10 @@ def surface_reflectivity(Ts, cfg, p):
                               cfg.double_reflection_fraction)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _surface_of_column(a, I_t, cfg, p, particles, fields, stencil, columns):
-    """:func:`surface_rates` of irradiated column ``a``."""
+    """:func:`surface_rates` of irradiated column ``a`` (inlined into both loops: as a call it passes every array of
+    its bundles as a separate argument, which cost a 3D box twice the stage's time)."""
     T, source = fields.T, fields.source
     top = columns.top
     nz = cfg.nz

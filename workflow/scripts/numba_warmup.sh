@@ -5,7 +5,7 @@
 #   numba_warmup.sh CACHE_DIR
 #
 # Called by rule simulate before each run. The first job to find no stamp for the current
-# sources takes an exclusive lock and runs a tiny scene (~90 s of compilation on 2 cores); the others wait
+# sources takes an exclusive lock and runs a tiny scene (~2 min of compilation on 2 cores); the others wait
 # for it and then load the compiled kernels. Several processes compiling into one numba cache
 # at once can fail ("underlying object has vanished"), which this prevents. Cheap when warm:
 # no Python import, one stat. Without flock (some network file systems) it just runs unlocked.
