@@ -25,6 +25,20 @@ def pytest_configure(config):
         signal.signal(signal.SIGINT, signal.default_int_handler)
 
 
+@pytest.fixture(autouse=True)
+def _thread_choice_restored():
+    """Every test starts with the default thread choice (auto) and numba's thread count as it was: a command run in
+    this process with ``--threads N`` fixes both for the rest of the process."""
+    import numba
+
+    from sphablate.solver import threads
+
+    choice, count = threads.thread_choice(), numba.get_num_threads()
+    yield
+    threads.set_thread_choice(choice)
+    numba.set_num_threads(count)
+
+
 @pytest.fixture
 def make_scene():
     """Build a validated Scene from partial nested dicts."""

@@ -331,34 +331,37 @@ def surface_reflectivity(Ts, cfg, p):
 
 
 @njit(cache=True, inline="always")
-def _surface_of_column(a, I_t, cfg, p, particles, fields, stencil, columns):
-    """:func:`surface_rates` of irradiated column ``a`` (inlined into both loops: as a call it passes every array of
-    its bundles as a separate argument, which cost a 3D box twice the stage's time)."""
-    T, source = fields.T, fields.source
+def _surface_of_column(a, I_t, cfg, p, particles, fields, stencil, columns, n_shares, R_col, mdot_col, loss_col,
+                       front, source):
+    """:func:`surface_rates` of irradiated column ``a``. Inlined into both loops (as a call it passes every array of
+    its bundles as a separate argument, which cost a 3D box twice the stage's time once StepConfig grew), so it
+    writes only the arrays it takes, each bound to a name before the loop (writes through a bundle in a ``prange``
+    body are lost, see :mod:`.state`)."""
+    T = fields.T
     top = columns.top
     nz = cfg.nz
     last = nz - cfg.boundary_layers
     c = columns.number[a]
-    columns.n_shares[a] = 0
+    n_shares[a] = 0
     if top[c] >= last:
         return
     i = c * nz + top[c]
     incident = columns.transmission[a] * I_t * columns.beam[a]
     Ts = surface_temperature(i, top[c] + 1 < last, cfg, p, particles.mfrac, particles.state, T)
-    if cfg.held_front and columns.front[a]:
+    if cfg.held_front and front[a]:
         T_pe = p.phase_explosion_fraction * p.critical_temperature
         if net_surface_flux(T_pe, incident, cfg, p) > 0.0:
             Ts = T_pe
         else:
-            columns.front[a] = 0  # the light no longer holds the surface at 0.91 T_c: the front stops
+            front[a] = 0  # the light no longer holds the surface at 0.91 T_c: the front stops
     R = surface_reflectivity(Ts, cfg, p)
     mdot = evaporation_flux(Ts, p) if (cfg.evaporation and Ts >= p.melting_point) else 0.0
     loss = heat_loss_flux(Ts, p) * cfg.area if cfg.heat_loss else 0.0
-    columns.R[a] = R
-    columns.mdot[a] = mdot
-    columns.loss[a] = loss
+    R_col[a] = R
+    mdot_col[a] = mdot
+    loss_col[a] = loss
     n = surface_shares(c, top[c], cfg, p, stencil, particles, fields, columns.share_index[a], columns.share[a])
-    columns.n_shares[a] = n
+    n_shares[a] = n
     q = (1.0 - R) * incident * cfg.area - p.latent_heat_vaporisation * mdot * cfg.area - loss
     for b in range(n):
         source[columns.share_index[a, b]] += columns.share[a, b] * q
@@ -370,12 +373,21 @@ def surface_rates(t, cfg, p, particles, fields, stencil, columns):
     the particles sharing the surface energy (columns.R, mdot, loss, n_shares, share_index, share), and
     the surface power [W] at t added to fields.source (for the step size)."""
     I_t = train_intensity(t, cfg.fluence, cfg.duration, cfg.pulses, cfg.period)
+    # one statement per array, before the prange: writes through a tuple are lost (see .state)
+    n_shares = columns.n_shares
+    R_col = columns.R
+    mdot_col = columns.mdot
+    loss_col = columns.loss
+    front = columns.front
+    source = fields.source
     if cfg.serial:
         for a in range(columns.number.size):
-            _surface_of_column(a, I_t, cfg, p, particles, fields, stencil, columns)
+            _surface_of_column(a, I_t, cfg, p, particles, fields, stencil, columns, n_shares, R_col, mdot_col,
+                               loss_col, front, source)
     else:
         for a in prange(columns.number.size):
-            _surface_of_column(a, I_t, cfg, p, particles, fields, stencil, columns)
+            _surface_of_column(a, I_t, cfg, p, particles, fields, stencil, columns, n_shares, R_col, mdot_col,
+                               loss_col, front, source)
 
 
 @njit(cache=True)
