@@ -33,6 +33,7 @@ import numpy as np
 
 from sphablate.scene import Scene
 from sphablate.solver import Run, simulate
+from sphablate.solver import threads as thread_choice
 from sphablate.solver.step import update_properties
 from sphablate.solver.sweep import conduction
 
@@ -118,6 +119,7 @@ def main(argv=None):
     }
     for threads in args.threads:
         numba.set_num_threads(threads)
+        thread_choice.set_thread_choice(threads)  # exactly this count (the default would choose for itself)
         run = Run(Scene.defaults().with_updates({"numerics.reduce": False}))
         ps = run.particles
         ps.h[:] = np.where(ps.state == 0, run.material.enthalpy(1200.0), 0.0)  # every particle works
