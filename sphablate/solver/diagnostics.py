@@ -3,8 +3,9 @@ temperatures at the probe depths.
 
 Compiled, and recorded inside the time loop (:func:`advance_through`): a run records a history point hundreds of
 times (``output.history_interval_ns``, default end / 500), and a short 1D column spent more time going back and
-forth between Python and the kernels for its records than stepping (``python benchmarks/bench_solver.py``,
-``column_run_ms``).
+forth between Python and the kernels for its records than stepping: the 358-record column of
+``python benchmarks/bench_solver.py --threads 1`` (``column_run``) took 0.063 s with a kernel call and a record
+from Python per stop, 0.013 s this way (AMD EPYC 2-core, 2026-12-18).
 """
 
 import numpy as np
