@@ -38,7 +38,7 @@ from .lattice import ACTIVE, BOUNDARY
 GROWTH = 0.1
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def relaxed(t, cfg, p, particles, fields, columns):
     """True when the step from t [s] may be a :func:`dark_step`: the switch is on, the lattice is one 1D column
     with the open surface and no plume, no pulse is on at t and a later one is to come, the surface particle is

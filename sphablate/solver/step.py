@@ -137,7 +137,7 @@ def initial_heated_depth(cfg, particles, clock):
             clock.heated[()] = i % nz + 1
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def working_depth(cfg, sp, columns, clock):
     """Layers the step works on: the heated depth (at least each irradiated column's surface and the
     layer below, which take energy) plus the stencil reach, at most nz."""
@@ -390,7 +390,7 @@ def surface_rates(t, cfg, p, particles, fields, stencil, columns):
                                loss_col, front, source)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def step_bound(t, t_cap, cfg, columns):
     """The step [s] as far as known before the sweep: the maximum step (between the pulses of a train and after
     the last, ``max_dt_dark``, not crossing the next pulse's start), the time left to t_cap (the next time the
@@ -566,7 +566,7 @@ def step_limits(dt, with_conductance, cfg, depth, particles, fields, sp, padded,
                               col_bad)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def smallest_step(dt, partials):
     """The partials of :func:`step_limits` reduced in column order: (the step [s], -1), or (dt, the
     first particle with a NaN/Inf rate, as a serial scan would find it)."""
@@ -577,7 +577,7 @@ def smallest_step(dt, partials):
     return dt, -1
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def deposit(t, dt, cfg, p, particles, fields, columns, audit):
     """The surface energy [J] of [t, t + dt] (exact pulse integral) into fields.source, in
     place of the power at t; the evaporated mass [kg] into columns.dm; incident, reflected, plume, absorbed,
@@ -664,7 +664,7 @@ def update_enthalpy(dt, cfg, depth, sunk, particles, fields, sp, padded, partial
             _enthalpy_of_column(col, dt, cfg, depth, sunk, h, mfrac, state, source, P, index, col_sink, col_heated)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def collect_columns(partials, clock, audit):
     """Reduced in column order: the boundary sink [J] into the audit, the heated depth into
     the clock."""
@@ -673,7 +673,7 @@ def collect_columns(partials, clock, audit):
         clock.heated[()] = max(clock.heated[()], partials.heated[col])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def evaporate(t_end, cfg, p, particles, columns, audit):
     """The evaporated mass columns.dm leaves each surface particle with its enthalpy
     (audit.evaporation_sensible [J]); one left with no mass is flagged EVAPORATED at t_end [s] and
@@ -704,7 +704,7 @@ def evaporate(t_end, cfg, p, particles, columns, audit):
                 top[c] += 1
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def phase_explosion(t_end, cfg, p, particles, columns, audit):
     """Each column's surface temperature [K] (as ``numerics.surface_temperature`` takes it) into
     columns.peak, then phase explosion: surface
@@ -737,7 +737,7 @@ def phase_explosion(t_end, cfg, p, particles, columns, audit):
                 columns.front[a] = 1
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def plume_update(dt, cfg, p, columns):
     """Each column's plume after the step dt [s]: the laser energy its vapour absorbed (columns.plume_heat)
     added, the slab expanded and cooled (:func:`~sphablate.physics.plume.expand_plume`), and its
@@ -756,7 +756,7 @@ def plume_update(dt, cfg, p, columns):
         columns.vapour_share[a] = tau_v / tau if tau > 0.0 else 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def tick(clock, t_end):
     """The clock to the end of the step, t_end [s], one more step."""
     clock.t[()] = t_end

@@ -124,7 +124,7 @@ def copy_mirror_ghosts(sp, layers, padded, serial):
             _ghosts_of_layer(la, sp, Tp, kp, Vkp)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def diffusion_may_limit(dt, m0, depth, sp, particles, fields, k_always, factor):
     """False when no active particle of the top ``depth`` layers can have m c_p / sum_j c_ij < dt [s].
 
