@@ -90,9 +90,10 @@ def configure_numba_cache():
     return folder
 
 
-#: measured first compilation of the solver's kernels on this project's 2-core machine (numba 0.68): 114-115 s of
-#: the first `sphablate run` of a 1D scene from an empty cache, idle AMD EPYC KVM, 2026-12-18 (three compiles) [s]
-COMPILE_SECONDS = 115
+#: measured first compilation of the solver's kernels on this project's 2-core machine (numba 0.68): 105 s of the
+#: first `sphablate run` of a 1D scene from an empty cache, idle AMD EPYC KVM, 2026-12-18 (114-115 s before the time
+#: loop's small stages were inlined, 93 s with only the smallest inlined) [s]
+COMPILE_SECONDS = 105
 
 
 def solver_is_compiled(folder=None):

@@ -202,7 +202,7 @@ def update_properties(cfg, p, depth, particles, fields, sp, padded):
     copy_mirror_ghosts(sp, depth, padded, cfg.serial)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def position_divergence(i, cfg, stencil, state, V):
     """div r_i = sum_j V_j r_ij^2 G_ij over present neighbours (Eq. 13) [1]; d on a full lattice."""
     offsets, G, r, xmap, ymap = stencil.offsets, stencil.G, stencil.r, stencil.xmap, stencil.ymap
@@ -225,7 +225,7 @@ def position_divergence(i, cfg, stencil, state, V):
     return div
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def beer_lambert_shares(first, stop, cfg, p, mfrac, T, idx, share):
     """Shares [1] of the absorbed energy of the particles first, first + 1, ... (< stop) of a column:
     Eq. 10 integrated over each particle's depth, exp(-A_k) - exp(-A_k+1) with the optical depth
@@ -251,7 +251,7 @@ def beer_lambert_shares(first, stop, cfg, p, mfrac, T, idx, share):
     return n
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def surface_shares(c, top, cfg, p, stencil, particles, fields, idx, share):
     """Particles of lattice column c (surface at layer ``top``) that take its surface energy, and their
     shares [1] (summing to 1).
@@ -289,7 +289,7 @@ def surface_shares(c, top, cfg, p, stencil, particles, fields, idx, share):
     return n
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def surface_temperature(i, has_below, cfg, p, mfrac, state, T):
     """The surface temperature [K] of a column whose surface particle is i.
 
@@ -309,7 +309,7 @@ def face_temperature(T_top, T_below, f, p):
     return min(T_top + (T_top - T_below) * f / (f + 1.0), p.critical_temperature)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def net_surface_flux(Ts, incident, cfg, p):
     """Net flux [W/m2] into a surface at T_s [K] under the incident intensity [W/m2] that reaches it:
     (1 - R(T_s)) incident - L_v mdot(T_s) - q_loss(T_s), each term as the step takes it."""
@@ -321,7 +321,7 @@ def net_surface_flux(Ts, incident, cfg, p):
     return q
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def surface_reflectivity(Ts, cfg, p):
     """Reflectivity [1] of the surface at T_s [K]: R(T_s) of the smooth surface (:func:`~sphablate.physics.optics.
     reflectivity`), raised by the reflections between the asperities of a rough one
@@ -407,7 +407,7 @@ def step_bound(t, t_cap, cfg, columns):
     return dt
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def mirror_surface_pairs(with_conductance, cfg, sp, stencil, columns, padded):
     """The missing kernel support at the free surface, as mirror images (``free_surface: mirror``).
 
@@ -470,7 +470,7 @@ def mirror_surface_pairs(with_conductance, cfg, sp, stencil, columns, padded):
                         C[qj] += half
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def dielectric_pairs(with_conductance, cfg, p, depth, sp, padded):
     """The dielectric-transition conductivity of each pair by its temperature interval
     (``dielectric_transition_pairs: interval``).
