@@ -7,6 +7,7 @@ import pytest
 from sphablate import materials
 from sphablate.physics.laser import fluence_between, intensity, peak_intensity
 from sphablate.solver import Run, simulate
+from sphablate.solver import threads as thread_choice
 from sphablate.solver.lattice import ACTIVE
 from sphablate.verification.duhamel import surface_temperature
 
@@ -129,6 +130,7 @@ def test_results_identical_with_one_and_two_threads(make_scene):
     try:
         for threads in (1, 2):
             numba.set_num_threads(threads)
+            thread_choice.set_thread_choice(threads)  # exactly this count (auto would choose for itself)
             run = Run(scene)
             run.advance_to(1e-9)
             assert run.threads == threads

@@ -96,10 +96,8 @@ class Run:
         update_properties(self.cfg, mat.params, nz, self.particles, self.fields, self.sweep, self.padded)
         # no step: compiles (or loads from the cache) the time loop and every stage it calls, and the
         # kernels the diagnostics call from Python
-        self.advance_through(np.zeros(1), np.zeros(1), np.zeros(1, np.bool_), np.zeros(1, np.bool_), 0,
-                             np.zeros((1, len(diagnostics.HISTORY_FIELDS) + 1)), np.zeros((), np.int64),
-                             self.probe_layers([0.0]))
-        self.record(self.probe_layers([0.0]))
+        self.step_through(np.zeros(1), np.zeros(1))
+        self.column_depths()
         #: [s] building the run: compiling or loading the kernels, the material, the reductions (not part of
         #: the run's wall time)
         self.compile_time_s = time.perf_counter() - start
@@ -136,38 +134,54 @@ class Run:
             if switch:
                 numba.set_num_threads(before)
 
-    def advance_through(self, stops, caps, records, pauses, k, history, recorded, probe_layers, steps=None):
-        """:func:`.diagnostics.advance_through` of this run from stop ``k`` for ``steps`` steps (default
-        :attr:`steps_per_call`): the first stop not yet passed (a non-finite rate raises
-        :class:`~sphablate.errors.SimulationError`)."""
-        code, k = diagnostics.advance_through(
-            stops, caps, records, pauses, k, steps or self.steps_per_call, history, recorded, self.cfg,
-            self.material.params, self.sweep, self.particles, self.fields, self.stencil, self.columns, self.padded,
-            self.partials, self.clock, self.audit, self.lattice.axis_columns, self._axis_entries, probe_layers)
-        if code != OK:
-            i = int(self.clock.bad)
-            raise SimulationError(
-                f"non-finite rate at particle {i} (position {self.lattice.positions[i]} m, "
-                f"h = {self.particles.h[i]} J/kg, T = {self.fields.T[i]} K, mass fraction "
-                f"{self.particles.mfrac[i]}) at t = {self.time:.4e} s"
-            )
-        return k
+    def step_through(self, stops, caps, records=None, pauses=None, probe_layers=None, progress=None, end_time=None):
+        """Step through the output stops (:func:`.diagnostics.advance_through`: stop k reached at ``stops[k]`` [s],
+        no step crossing ``caps[k]``), recording a history row at each stop with ``records[k]`` and taking a
+        snapshot at each with ``pauses[k]``, on the thread counts of a :class:`~.threads.ThreadChooser`, calling
+        ``progress(t, end, steps, depth)`` after every kernel call. Returns (history rows (:data:`.diagnostics.
+        HISTORY_FIELDS`, then the temperatures at ``probe_layers``), snapshots); a non-finite rate raises
+        :class:`~sphablate.errors.SimulationError`."""
+        n = len(stops)
+        records = np.zeros(n, np.bool_) if records is None else records
+        pauses = np.zeros(n, np.bool_) if pauses is None else pauses
+        probe_layers = np.zeros(0, np.int64) if probe_layers is None else probe_layers
+        history = np.full((int(records.sum()), len(diagnostics.HISTORY_FIELDS) + probe_layers.size), np.nan)
+        recorded = np.zeros((), np.int64)
+        snapshots = []
+        chooser = threads.ThreadChooser(self.lattice.n_particles, self.steps_per_call)
+        k = 0
+        while k < n:
+            count, steps = chooser.next()
+            before, started, first = self.n_steps, time.perf_counter(), k
+            with self.thread_count(count):
+                code, k = diagnostics.advance_through(
+                    stops, caps, records, pauses, k, steps, history, recorded, self.cfg, self.material.params,
+                    self.sweep, self.particles, self.fields, self.stencil, self.columns, self.padded, self.partials,
+                    self.clock, self.audit, self.lattice.axis_columns, self._axis_entries, probe_layers)
+            chooser.observe(count, self.n_steps - before, time.perf_counter() - started)
+            if code != OK:
+                i = int(self.clock.bad)
+                raise SimulationError(
+                    f"non-finite rate at particle {i} (position {self.lattice.positions[i]} m, "
+                    f"h = {self.particles.h[i]} J/kg, T = {self.fields.T[i]} K, mass fraction "
+                    f"{self.particles.mfrac[i]}) at t = {self.time:.4e} s"
+                )
+            if k > first and pauses[k - 1]:  # the call returns right after a snapshot's stop
+                snapshots.append(self.snapshot())
+            if progress is not None:
+                progress(self.time, end_time or stops[-1], self.n_steps, float(self.column_depths()[0].mean()))
+        self.threads_most_used = chooser.most_used
+        return history[:int(recorded)], snapshots
 
     def advance_to(self, t_stop, progress=None, end_time=None, t_cap=None):
-        """Step until t_stop [s], calling progress(t, end, steps, depth) after every :attr:`steps_per_call` steps.
+        """Step until t_stop [s] (:meth:`step_through` of one stop), calling progress(t, end, steps, depth) after
+        every kernel call.
 
         No step crosses t_cap [s] (default t_stop: the run stops exactly at t_stop); with a later
         t_cap the run stops at the end of the first step at or after t_stop.
         """
-        none = np.zeros(1, np.bool_)
-        chooser = threads.ThreadChooser(self.lattice.n_particles, self.steps_per_call, threads.thread_choice())
-        with self.thread_count(chooser.counts[-1]):
-            while self.time < t_stop * (1.0 - 1e-14):
-                self.advance_through(np.array([t_stop]), np.array([t_stop if t_cap is None else t_cap]), none, none,
-                                     0, np.zeros((1, len(diagnostics.HISTORY_FIELDS))), np.zeros((), np.int64),
-                                     np.zeros(0, np.int64))
-                if progress is not None:
-                    progress(self.time, end_time or t_stop, self.n_steps, float(self.column_depths()[0].mean()))
+        self.step_through(np.array([t_stop]), np.array([t_stop if t_cap is None else t_cap]), progress=progress,
+                          end_time=end_time)
 
     # ----------------------------------------------------------------- diagnostics
     def column_depths(self, columns=None):
@@ -211,15 +225,6 @@ class Run:
         """Temperature [K] of the axis particles whose layer starts at each initial depth [m]."""
         return diagnostics.probe_temperatures(self.lattice.axis_columns, self.probe_layers(depths_m), self.cfg.nz,
                                               self.fields.T)
-
-    def record(self, probe_layers):
-        """One history point now (:func:`.diagnostics.history_row`): time [s], mean axis depth [m], axis surface
-        temperature [K] and reflectivity, incident intensity [W/m2], the axis plume's transmission [1], vapour
-        temperature [K] and share of the optical depth [1], then the temperatures [K] at the ``probe_layers``."""
-        row = np.empty(len(diagnostics.HISTORY_FIELDS) + len(probe_layers))
-        diagnostics.history_row(row, self.cfg, self.material.params, self.particles, self.fields, self.columns,
-                                self.clock, self.lattice.axis_columns, self._axis_entries, probe_layers)
-        return row
 
     def enthalpy_inventory(self):
         """sum m_i h_i over particles still in the target [J per unit lateral measure]."""
@@ -321,27 +326,10 @@ def run_lattice(scene, progress=None, check_memory=True, auto=None, notes=()):
     records = np.array([is_history for _, is_history, _ in stops], dtype=np.bool_)
     pauses = np.array([is_snapshot for _, _, is_snapshot in stops], dtype=np.bool_)
     # a history alone does not shorten a step: it is recorded at the end of the first step at or after its time;
-    # snapshots, the end and a train's marks are reached exactly (a stop's cap: the next such time)
-    exact = [t for t, is_history, is_snapshot in stops if is_snapshot or t == end or t in marks]
-    caps = np.array([t if (is_snapshot or t == end or t in marks) else next(x for x in exact if x >= t)
-                     for t, is_history, is_snapshot in stops])
-    probe_layers = run.probe_layers(probes)
-    history = np.full((int(records.sum()), len(diagnostics.HISTORY_FIELDS) + probes.size), np.nan)
-    recorded = np.zeros((), np.int64)
-    snapshots = []
-    k = 0
-    chooser = threads.ThreadChooser(run.lattice.n_particles, run.steps_per_call)
-    while k < len(stops):
-        count, steps = chooser.next()
-        before, started = run.n_steps, time.perf_counter()
-        with run.thread_count(count):
-            k = run.advance_through(times, caps, records, pauses, k, history, recorded, probe_layers, steps)
-        chooser.observe(count, run.n_steps - before, time.perf_counter() - started)
-        if k and pauses[k - 1] and len(snapshots) < pauses[:k].sum():
-            snapshots.append(run.snapshot())
-        if progress is not None:
-            progress(run.time, end, run.n_steps, float(run.column_depths()[0].mean()))
-    history = history[:int(recorded)]
+    # snapshots, the end and a train's marks are reached exactly (a stop's cap: the first such time at or after it)
+    exact = np.array([t for t, is_history, is_snapshot in stops if is_snapshot or t == end or t in marks])
+    caps = exact[np.searchsorted(exact, times)]
+    history, snapshots = run.step_through(times, caps, records, pauses, run.probe_layers(probes), progress, end)
     wall = time.perf_counter() - start - run.compile_time_s
     if run.depth_limited_by_box:
         note = (f"the removal front reached the bottom of the simulated box ({run.reduction.size_um[-1]:g} um "
@@ -351,7 +339,7 @@ def run_lattice(scene, progress=None, check_memory=True, auto=None, notes=()):
         warnings.warn(note, SphablateWarning, stacklevel=3)
         notes.append(note)
     provenance = {"sphablate_version": __version__, "git_commit": _git_commit(), "wall_time_s": wall,
-                  "compile_time_s": run.compile_time_s, "threads": chooser.most_used,
+                  "compile_time_s": run.compile_time_s, "threads": run.threads_most_used,
                   "thread_choice": str(threads.thread_choice()), "warnings": "\n".join(notes)}
     ds = output.build_dataset(run, history, probes, snap_t, snapshots, provenance)
     if marks:
