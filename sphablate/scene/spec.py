@@ -102,7 +102,7 @@ SPEC: dict[str, Any] = {
         "dark_time_stepping": Param(
             "implicit", "the time between the pulses of a train once the surface has solidified: implicit (backward-"
             "Euler steps of the same conduction, growing through the gap, exact to the energy audit: two pulses at "
-            "10 kHz cost a few hundred steps more than one; 1D columns with the open surface and no plume "
+            "10 kHz take 2.5x the steps of one, not 1e4x; 1D columns with the open surface and no plume "
             "shielding, elsewhere explicit) or explicit (every step explicit, at most "
             "max_time_step_between_pulses_s)", Choice("implicit", "explicit")),
         "max_temperature_change_K": Param(30, "largest temperature change per step",

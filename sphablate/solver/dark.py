@@ -15,9 +15,10 @@ a banded system solved exactly (:func:`_solve_banded`), then h_i += (dt sum_j c_
 T' = T + dT, which conserves the enthalpy to round-off (the pair terms cancel; what the sink particles receive is
 the boundary sink of the audit). S_i is the surface's heat loss (Eq. 9, at the step's start) on the surface particle.
 The step grows with the time since the pulse ended (:data:`GROWTH` of it), is shortened until no temperature
-changes by more than ``numerics.max_temperature_change_K``, and ends at the next pulse's start, so two pulses
-10 kHz apart cost a few hundred steps more than one (tests/test_trains.py: the depths within 1 % of the fully
-stepped train).
+changes by more than ``numerics.max_temperature_change_K``, and ends at the next pulse's start: the 100 us between
+two pulses at 10 kHz take at most about 900 steps (most of them explicit, until the surface has solidified) instead of
+2e7 (tests/test_beam.py: under 3x the steps of one pulse; three pulses at 100 kHz within 1 % of the explicit
+train).
 
 Scope: 1D lattices with the open free surface and without plume shielding (the plume's expansion is stepped
 explicitly); elsewhere the dark time is stepped explicitly at ``numerics.max_time_step_between_pulses_s``.
@@ -75,39 +76,50 @@ def _solve_banded(band, rhs, b):
         rhs[k] = s / band[k, b]
 
 
-@njit(cache=True, inline="always")
-def _pair(i, j, G, k, V):
-    """The pair conductance c_ij = 4 G V_i k_i V_j k_j / (k_i + k_j) [W/K] (Eq. 8, as the sweep takes it)."""
-    return 4.0 * G * (V[i] * k[i]) * (V[j] * k[j]) / (k[i] + k[j])
+@njit(cache=True)
+def _conductances(cfg, stencil, particles, fields, columns):
+    """The pair conductances c_ij = 4 G V_i k_i V_j k_j / (k_i + k_j) [W/K] (Eq. 8, as the sweep takes them) of the
+    column's active particles (row r: particle top + r) with the one ``offsets[o]`` below (column o; 0 where the
+    offset points up or there is no active or sink particle), and the largest offset below (the half-bandwidth)."""
+    top = columns.top[0]
+    n = cfg.nz - cfg.boundary_layers - top
+    offsets, G, k, V, state = stencil.offsets, stencil.G, fields.k, fields.V, particles.state
+    pairs = np.zeros((n, G.size))
+    b = 0
+    for o in range(G.size):
+        dz = offsets[o, 2]
+        b = max(b, dz)
+        for r in range(n):
+            i = top + r
+            j = i + dz
+            if dz > 0 and j < cfg.nz and (state[j] == ACTIVE or state[j] == BOUNDARY):
+                pairs[r, o] = 4.0 * G[o] * (V[i] * k[i]) * (V[j] * k[j]) / (k[i] + k[j])
+    return pairs, b
 
 
 @njit(cache=True)
-def _solve(dt, loss, cfg, p, stencil, particles, fields, columns):
+def _solve(dt, loss, pairs, b, cfg, p, stencil, particles, fields, columns):
     """The temperature changes dT [K] of the column's active particles (surface first) over a backward-Euler step
-    dt [s] losing ``loss`` [J] at the surface."""
+    dt [s] losing ``loss`` [J] at the surface, with the :func:`_conductances` ``pairs``."""
     last = cfg.nz - cfg.boundary_layers
     top = columns.top[0]
     n = last - top
-    offsets, G, T, k, V, state = stencil.offsets, stencil.G, fields.T, fields.k, fields.V, particles.state
-    b = 0
-    for o in range(G.size):
-        b = max(b, offsets[o, 2])
+    offsets, T = stencil.offsets, fields.T
     band = np.zeros((n, 2 * b + 1))
     rhs = np.zeros(n)
     rhs[0] = -loss
     for r in range(n):
         i = top + r
         band[r, b] += particles.mfrac[i] * cfg.m0 * effective_heat_capacity(T[i], p)
-        for o in range(G.size):
-            dz = offsets[o, 2]
-            j = i + dz
-            if dz <= 0 or j >= cfg.nz or (state[j] != ACTIVE and state[j] != BOUNDARY):
+        for o in range(pairs.shape[1]):
+            if pairs[r, o] == 0.0:
                 continue
-            c = dt * _pair(i, j, G[o], k, V)
-            flow = c * (T[j] - T[i])
+            dz = offsets[o, 2]
+            c = dt * pairs[r, o]
+            flow = c * (T[i + dz] - T[i])
             band[r, b] += c
             rhs[r] += flow
-            if j < last:  # a sink particle's temperature is fixed
+            if i + dz < last:  # a sink particle's temperature is fixed
                 band[r + dz, b] += c
                 band[r, b + dz] -= c
                 band[r + dz, b - dz] -= c
@@ -117,24 +129,24 @@ def _solve(dt, loss, cfg, p, stencil, particles, fields, columns):
 
 
 @njit(cache=True)
-def _apply(dt, loss, dT, cfg, p, stencil, particles, fields, columns):
+def _apply(dt, loss, dT, pairs, cfg, stencil, particles, fields, columns):
     """h_i += (dt sum_j c_ij (T'_j - T'_i) + S_i) / m_i with T' = T + dT [K] (conservative: each pair's term is
     added to one particle and taken from the other); returns the energy [J] into the sink particles."""
     last = cfg.nz - cfg.boundary_layers
     top = columns.top[0]
-    offsets, G, T, k, V, state = stencil.offsets, stencil.G, fields.T, fields.k, fields.V, particles.state
+    offsets, T = stencil.offsets, fields.T
     gain = np.zeros(dT.size)
     gain[0] = -loss
     sink = 0.0
     for r in range(dT.size):
         i = top + r
-        for o in range(G.size):
+        for o in range(pairs.shape[1]):
+            if pairs[r, o] == 0.0:
+                continue
             dz = offsets[o, 2]
             j = i + dz
-            if dz <= 0 or j >= cfg.nz or (state[j] != ACTIVE and state[j] != BOUNDARY):
-                continue
             after = T[j] + dT[r + dz] if j < last else T[j]
-            flow = dt * _pair(i, j, G[o], k, V) * (after - (T[i] + dT[r]))
+            flow = dt * pairs[r, o] * (after - (T[i] + dT[r]))
             gain[r] += flow
             if j < last:
                 gain[r + dz] -= flow
@@ -154,14 +166,15 @@ def dark_step(t, t_cap, cfg, p, stencil, particles, fields, columns, clock, audi
     pulse = min(int(math.floor(t / cfg.period)), cfg.pulses - 1)
     since = t - (pulse * cfg.period + cfg.duration)
     dt = min(gap, t_cap - t, cfg.max_dt_dark, max(cfg.max_dt, GROWTH * since))
+    pairs, b = _conductances(cfg, stencil, particles, fields, columns)
     while True:  # shorten the step until no temperature changes by more than max_dT (at least the in-pulse cap)
         loss = columns.loss[0] * dt if cfg.heat_loss else 0.0
-        dT = _solve(dt, loss, cfg, p, stencil, particles, fields, columns)
+        dT = _solve(dt, loss, pairs, b, cfg, p, stencil, particles, fields, columns)
         largest = np.abs(dT).max()
         if largest <= cfg.max_dT or dt <= cfg.max_dt:
             break
         dt = max(cfg.max_dt, dt * 0.5 * cfg.max_dT / largest)
-    audit.sink[()] += _apply(dt, loss, dT, cfg, p, stencil, particles, fields, columns)
+    audit.sink[()] += _apply(dt, loss, dT, pairs, cfg, stencil, particles, fields, columns)
     audit.loss[()] += loss
     for s in range(columns.n_shares[0]):  # the surface power surface_rates put in at t is not deposited
         fields.source[columns.share_index[0, s]] = 0.0
