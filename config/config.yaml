@@ -31,6 +31,8 @@ scene:
 # literal box, its own curve on Figs 7-10 and its own rows in metrics.csv.
 readings:
   paper_box:                 # the paper's 4.8 x 4.8 x 10.4 um box at 0.2 um with 300 K sides and bottom, its rule
+    laser:                   # and its pulse: the stated duration as the Eq. 12 window (I_max = 2.154 F / tau, C4)
+      pulse_duration_definition: window
     domain:
       dimension: 3
       size_um: [4.8, 4.8, 10.4]
@@ -49,6 +51,8 @@ variants:
   no_evaporation:            # Fig. 10's green squares: phase explosion the only removal
     physics:
       evaporation: false
+  window_pulse:              # the paper's pulse reading: the stated duration as the Eq. 12 window, not its FWHM
+    laser: {pulse_duration_definition: window}
   # -- ablation study (snakemake ablation_study; docs/ablation.md): one piece of physics off --
   no_phase_explosion:        # evaporation the only removal
     physics: {phase_explosion: false}
@@ -123,7 +127,7 @@ datasets:
 # 13 min 52 s on 2 cores from empty results and numba cache). Runs with the main study's scene are shared. See
 # docs/ablation.md.
 ablation:
-  variants: [full, no_evaporation, no_phase_explosion, constant_properties, constant_reflectivity,
+  variants: [full, no_evaporation, window_pulse, no_phase_explosion, constant_properties, constant_reflectivity,
              no_dielectric_transition, no_heat_loss, divergence_surface, lattice_density,
              Tc_6000, Tc_6700, Tc_7150, Tc_7500, ideal_reflectivity, practical_reflectivity,
              paper_vapour_pressure, handbook_vapour_pressure, optics_dielectric_transition,
@@ -302,6 +306,8 @@ evolution:
   fluence_J_cm2: 7.5
   snapshot_times_ns: [4, 5, 6, 8, 10]
   probe_depths_um: [0.0, 0.2, 0.4, 0.6, 0.8]   # on particle layers (multiples of the spacing)
+  # the paper's pulse reading (the 10 ns as the Eq. 12 window, peak at 5 ns), as its Figs 5-6 show it
+  scene: {laser: {pulse_duration_definition: window}}
   # the paper's whole 3D box, unreduced, so Fig. 6 shows every particle (~20 s)
   resolution:
     domain:

@@ -58,6 +58,7 @@ if TYPE_CHECKING:  # pandas loads on first use: the command line starts without 
     import pandas as pd
 
 from .io import write_text_atomic
+from .physics.pulse_duration import PULSE_DURATION_DEFINITIONS
 from .schema import REQUIRED, Bool, Choice, InputError, Mapping, Number, NumberList, Param, Text, check_fields, defaults
 
 __all__ = [
@@ -129,7 +130,12 @@ COMMON_SPEC = {
     "wavelength_nm": Param(REQUIRED, "laser wavelength", Number(200, 2000, unit="nm")),
     "pulse_duration_ns": Param(REQUIRED, "pulse duration used in the simulation",
                                Number(0, low_open=True, unit="ns")),
-    "pulse_duration_note": Param(None, "how the source states the pulse duration", _NULLABLE_TEXT),
+    "pulse_duration_definition": Param(
+        "fwhm", "what pulse_duration_ns is: fwhm (the full width at half maximum, a laser's pulse duration by "
+        "convention) or window (the Eq. 12 window, the paper's reading); the card's prediction runs it",
+        Choice(*PULSE_DURATION_DEFINITIONS)),
+    "pulse_duration_note": Param(None, "how the source states the pulse duration (and whether it says FWHM)",
+                                 _NULLABLE_TEXT),
     "target": Param(REQUIRED, "the target material and its preparation", Text()),
     "surface": Param(REQUIRED, "the target's surface as the source describes it", Text()),
     "surface_roughness_um": Param(None, "the target's Ra as the source states it (metadata)",
@@ -198,6 +204,11 @@ class LaserCard:
     def pulse_duration_ns(self) -> float:
         """Pulse duration [ns] used in the simulation."""
         return float(self.data["pulse_duration_ns"])
+
+    @property
+    def pulse_duration_definition(self) -> str:
+        """What :attr:`pulse_duration_ns` is: ``fwhm`` or ``window`` (:mod:`sphablate.physics.pulse_duration`)."""
+        return self.data["pulse_duration_definition"]
 
     @property
     def solid_reflectivity(self) -> float | None:

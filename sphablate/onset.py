@@ -7,9 +7,10 @@ a flat spot or where the crater's axis column holds) by a **geometric bisection*
 (1 % by default), and the onset at that spacing is the bracket's geometric centre. The bisection is repeated at each
 spacing of :data:`~sphablate.prediction.SPACINGS_UM`, each starting from the previous bracket widened by
 :data:`WIDEN` (and widened again, by factors of two within the search range, until it brackets), until the onsets of
-three spacings settle as a prediction's depths do (:func:`sphablate.prediction.settled`: the finest two within
-``numerics.depth_tolerance`` of the finer, or within the bisection's resolution, and closer than the two before). The
-onset's discretisation error is the last difference, its resolution the final bracket.
+the onsets pass the prediction's own check (:func:`sphablate.prediction.check_refinement`: an observed order of at
+least 0.5 over the finest three and a grid-convergence bound within ``numerics.depth_tolerance`` of the finest onset,
+or the finest three within the bisection's resolution). The onset's discretisation error is that bound, its
+resolution the final bracket.
 
 The criterion:
 
@@ -57,8 +58,8 @@ class Onset:
     """The model's onset of one scene (fluences are peak fluences in J/cm2, lengths in um).
 
     ``fluence_J_cm2`` is the finest spacing's onset (NaN unless ``status`` is :data:`FOUND`), ``bracket_J_cm2`` its
-    final bracket (highest fluence without, lowest with), ``discretisation_error_J_cm2`` the difference of the onsets
-    of the finest two spacings (NaN with fewer than two), ``spacings_um`` and ``onsets_J_cm2`` the refinement,
+    final bracket (highest fluence without, lowest with), ``discretisation_error_J_cm2`` the bound of
+    :func:`sphablate.prediction.check_refinement` on the finest onsets (the last difference with two, NaN with one), ``spacings_um`` and ``onsets_J_cm2`` the refinement,
     ``n_runs`` the runs it took and ``reasons`` its decisions in words.
     """
 
@@ -121,7 +122,7 @@ def find_onset(scene, quantity: str, detection_depth_um: float | None = None,
         a detection depth that does not belong to it, a search range or resolution out of bounds.
     """
     # the prediction (and numpy) only when an onset is sought: the command line reads QUANTITIES at start-up
-    from sphablate.prediction import SPACINGS_UM, _geometry, settled, simulate_column
+    from sphablate.prediction import SPACINGS_UM, _geometry, check_refinement, simulate_column
 
     say = log or (lambda text: None)
     spacings_um = SPACINGS_UM if spacings_um is None else spacings_um
@@ -169,20 +170,19 @@ def find_onset(scene, quantity: str, detection_depth_um: float | None = None,
         say(f"spacing {dx:g} um: onset in [{a:.4g}, {b:.4g}] J/cm2 ({len(seen) - runs} runs, "
             f"{time.perf_counter() - start:.1f} s)")
         absolute = relative_resolution * max(result.onsets_J_cm2)
-        if settled(result.onsets_J_cm2, tolerance, absolute):
-            result.converged = True
+        check = check_refinement(result.spacings_um, result.onsets_J_cm2, tolerance, absolute)
+        if check.converged:
             break
         bracket = (max(low, a / WIDEN), min(high, b * WIDEN))
     result.n_runs = len(seen)
     if result.status == FOUND and result.onsets_J_cm2:
         onsets = result.onsets_J_cm2
         result.fluence_J_cm2, result.spacing_um = onsets[-1], result.spacings_um[-1]
-        result.discretisation_error_J_cm2 = abs(onsets[-1] - onsets[-2]) if len(onsets) >= 2 else math.nan
+        result.converged, result.discretisation_error_J_cm2 = check.converged, check.error
         reasons.append(
-            (f"converged: the onsets of the finest two spacings differ by {result.discretisation_error_J_cm2:.3g} "
-             f"J/cm2" if result.converged else
+            (f"converged: discretisation error {check.error:.3g} J/cm2 ({check.reason})" if check.converged else
              f"not converged by {result.spacing_um:g} um: the onsets are {', '.join(f'{f:.4g}' for f in onsets)} "
-             "J/cm2") + f" ({result.n_runs} runs)")
+             f"J/cm2 ({check.reason})") + f" ({result.n_runs} runs)")
         say(reasons[-1])
     return result
 

@@ -11,11 +11,12 @@ uncertainty band:
   (:func:`column_depth_um`), so that the sink cannot reach the removal front (a run that still reaches it is
   repeated twice as deep).
 - **spacing**: the column is run at 0.2, 0.1, 0.05, ... um (:data:`SPACINGS_UM`, sinks 0.4 um thick) until
-  the finest two depths differ by at most ``numerics.depth_tolerance`` (2 %) of the finer (or by less than
-  :data:`ABSOLUTE_TOLERANCE_UM`, 2 nm) and by less than the two before them (the differences shrink), at least
-  three spacings; the prediction is the finest depth, its discretisation error the last difference (for a
-  sequence converging at order >= 1 with ratio 2, at least the finest depth's distance from the converged one),
-  ``converged`` whether the test passed by the finest spacing allowed.
+  :func:`check_refinement` passes on the finest three depths: an observed order of at least :data:`MIN_ORDER` and
+  a grid-convergence bound within ``numerics.depth_tolerance`` (2 %) of the finest depth (or within
+  :data:`ABSOLUTE_TOLERANCE_UM`, 2 nm). The prediction is the finest depth, its discretisation error that bound
+  (the grid convergence index, order clipped to [:data:`MIN_ORDER`, :data:`MAX_ORDER`]), ``converged`` whether
+  the check passed by the finest spacing allowed; a sequence whose order cannot be established (not monotone, or
+  order below :data:`MIN_ORDER`) is not converged.
 
 The 3D crater (a spot so small that lateral heat flow reaches its centre) is refined only while the lattice
 stays under :data:`MAX_3D_PARTICLES`.
@@ -39,8 +40,8 @@ import numpy as np
 
 from sphablate.errors import SphablateWarning
 
-__all__ = ["Prediction", "SPACINGS_UM", "column_depth_um", "predict", "prediction_scene", "run_study_scene", "settled",
-           "simulate_column"]
+__all__ = ["MAX_ORDER", "MIN_ORDER", "Prediction", "RefinementCheck", "SPACINGS_UM", "check_refinement", "column_depth_um",
+           "predict", "prediction_scene", "run_study_scene", "simulate_column"]
 
 #: spacings [um] of the refinement, coarsest first (each halves the last; 0.4 um sinks divide by each)
 SPACINGS_UM = (0.2, 0.1, 0.05, 0.025, 0.0125, 0.00625)
@@ -127,17 +128,83 @@ def prediction_scene(scene, spacing_um: float, depth_um: float | None = None, ge
                                            "boundary_layers": round(SINK_UM / spacing_um)}})
 
 
-def settled(values: list, tolerance: float, absolute: float = ABSOLUTE_TOLERANCE_UM) -> bool:
-    """The refinement's test: the finest two of at least three values (depths [um], or onsets) within ``tolerance``
-    of the finer, or within ``absolute`` (default :data:`ABSOLUTE_TOLERANCE_UM` for depths), and closer than the two
-    before (or all three within ``absolute`` of each other)."""
+@dataclass(frozen=True)
+class RefinementCheck:
+    """The convergence check of a refinement (``values`` at spacings halving each time), in the unit of the values.
+
+    ``error`` bounds the finest value's distance from the converged one where the sequence's order is established:
+    the grid convergence index of the finest three, Fs |v3 - v2| / (2^p - 1) (Roache 1998; Celik et al. 2008, J.
+    Fluids Eng. 130 078001), with the observed order p clipped to [:data:`MIN_ORDER`, :data:`MAX_ORDER`] and Fs =
+    1.25 where the order is confirmed, inside that range (:data:`~sphablate.analysis.convergence.GCI_SAFETY_FACTOR`),
+    3 where it is not (Roache's factor for an unconfirmed order: an order above the scheme's says the spacings are
+    not yet asymptotic; 515 nm / 10 ns / 35 J/cm2 went 2.2217, 2.1690, 2.1525 um at 0.1, 0.05, 0.025 um, order
+    1.67, and lies 0.030 um from the continuum's 2.1228, 1.8 times the 1.25 bound); the
+    spread of the finest three where the sequence is not monotone (no order, no bound: an estimate); 0 where the
+    three are equal. ``converged``: three spacings at least, and either the order is established (monotone, p >=
+    :data:`MIN_ORDER`) with ``error`` within the tolerance (``tolerance`` of the finest value, or ``absolute``), or
+    the finest three oscillate within it (whole-particle removal at 0.5 ns: 0.4531, 0.4435, 0.4504, 0.4478 um; the
+    spread is then the error, an estimate), or they agree within ``absolute`` (the error then the larger of the
+    GCI and their spread). A monotone sequence slower than :data:`MIN_ORDER` or a diverging one is not converged.
+    """
+
+    converged: bool
+    error: float
+    order: float
+    status: str
+    reason: str
+
+
+#: the lowest observed order that establishes convergence: below it two differences say too little about the rest
+#: (the differences 0.12, 0.09 of an order 0.4 sequence leave 0.3 to go, more than three times the last)
+MIN_ORDER = 0.5
+#: the highest order the error bound credits: the removal front moves by whole particles, so the depth converges at
+#: first order (the temperatures at second); a higher observed order is not confirmed (the safety factor is 3)
+MAX_ORDER = 1.0
+
+
+def check_refinement(spacings: list, values: list, tolerance: float,
+                     absolute: float = ABSOLUTE_TOLERANCE_UM) -> RefinementCheck:
+    """:class:`RefinementCheck` of ``values`` (depths [um], or onsets) at ``spacings`` (coarsest first, each half the
+    last), judged on the finest three.
+
+    >>> check = check_refinement([0.2, 0.1, 0.05], [1.2, 1.1, 1.05], 0.02)   # order 1: 0.05 left to go
+    >>> check.converged, round(check.order, 6), round(check.error, 6)
+    (False, 1.0, 0.0625)
+    >>> check_refinement([0.4, 0.2, 0.1, 0.05], [1.3, 1.04, 1.02, 1.01], 0.02).converged   # order 1: 0.0125
+    True
+    >>> check_refinement([0.2, 0.1, 0.05], [1.1, 1.02, 1.01], 0.02).converged   # order 3: not confirmed, 3 x 0.01
+    False
+    """
+    from sphablate.analysis.convergence import GCI_SAFETY_FACTOR, GCI_UNCONFIRMED_SAFETY_FACTOR, convergence, gci
+
     if len(values) < 3:
-        return False
-    a, b, c = values[-3:]
-    last, before = abs(c - b), abs(b - a)
-    if max(last, before) < absolute:
-        return True
-    return last <= max(tolerance * abs(c), absolute) and last < before
+        error = abs(values[-1] - values[-2]) if len(values) == 2 else math.nan
+        return RefinementCheck(False, error, math.nan, "too few", f"{len(values)} spacing(s): three are needed")
+    c = convergence(spacings[-3:], values[-3:])
+    v1, v2, v3 = c.values
+    spread = max(c.values) - min(c.values)
+    allowed = max(tolerance * abs(v3), absolute)
+    if c.status == "exact":
+        return RefinementCheck(True, 0.0, math.nan, c.status, "the finest three are equal")
+    if c.status == "monotone":
+        confirmed = MIN_ORDER <= c.order <= MAX_ORDER
+        safety = GCI_SAFETY_FACTOR if confirmed else GCI_UNCONFIRMED_SAFETY_FACTOR
+        error = gci(v2, v3, min(max(c.order, MIN_ORDER), MAX_ORDER), c.ratio, safety)
+        if c.order >= MIN_ORDER and error <= allowed:
+            return RefinementCheck(True, error, c.order, c.status,
+                                   f"observed order {c.order:.2f}: the bound {error:.3g} is within {allowed:.3g}")
+        if spread < absolute:
+            return RefinementCheck(True, max(error, spread), c.order, c.status,
+                                   f"the finest three within {absolute:g} (observed order {c.order:.2f})")
+        why = (f"observed order {c.order:.2f} below {MIN_ORDER:g}: not established" if c.order < MIN_ORDER else
+               f"observed order {c.order:.2f}: the bound {error:.3g} exceeds {allowed:.3g}")
+        return RefinementCheck(False, error, c.order, c.status, why)
+    if spread < absolute or (c.status == "oscillatory" and spread <= allowed):
+        return RefinementCheck(True, spread, math.nan, c.status,
+                               f"{c.status}: the finest three within {spread:.3g} (allowed {allowed:.3g}), their spread "
+                               "the error (an estimate: an oscillation has no order to bound it by)")
+    return RefinementCheck(False, spread, math.nan, c.status,
+                           f"{c.status}: no observed order, the finest three spread over {spread:.3g}")
 
 
 def predict(scene, progress=None, spacings_um=SPACINGS_UM, log=None):
@@ -179,13 +246,12 @@ def predict(scene, progress=None, spacings_um=SPACINGS_UM, log=None):
         depth *= 2
         reasons.append(f"the removal front reached the sink: the column is made {depth:g} um deep and refined again")
         say(reasons[-1])
-    converged = settled(depths, tolerance)
-    error = abs(depths[-1] - depths[-2]) if len(depths) >= 2 else math.nan
+    check = check_refinement(done, depths, tolerance)
+    converged, error = check.converged, check.error
     share = f"{error / depths[-1]:.1%} of the depth" if depths[-1] > 0 else "nothing removed"
-    verdict = (f"converged: the finest two depths ({done[-2]:g}, {done[-1]:g} um) differ by {error:.3g} um "
-               f"({share}; tolerance {tolerance:g} or {ABSOLUTE_TOLERANCE_UM * 1e3:g} nm), less than the two before"
-               if converged else f"not converged: the finest two depths differ by {error:.3g} um at {done[-1]:g} um "
-               f"({share}; tolerance {tolerance:g} or {ABSOLUTE_TOLERANCE_UM * 1e3:g} nm)")
+    verdict = (f"{'converged' if converged else 'not converged'} at {done[-1]:g} um: depth {depths[-1]:.4f} um, "
+               f"discretisation error {error:.3g} um ({share}; tolerance {tolerance:g} or "
+               f"{ABSOLUTE_TOLERANCE_UM * 1e3:g} nm): {check.reason}")
     reasons.append(verdict)
     say(verdict)
     result = Prediction(depths[-1], error, geometry, done[-1], converged, depth, done, depths, reasons)
@@ -215,7 +281,7 @@ def simulate_column(scene, spacing_um: float, progress=None):
 
 
 def _refine(scene, geometry, depth, spacings_um, tolerance, progress, say, reasons):
-    """Run the scene at each spacing until :func:`settled`: (spacings, depths [um], the finest run's Dataset, whether
+    """Run the scene at each spacing until :func:`check_refinement` passes: (spacings, depths [um], the finest run's Dataset, whether
     a column's removal front reached its sink)."""
     done, depths, ds = [], [], None
     for dx in spacings_um:
@@ -233,7 +299,7 @@ def _refine(scene, geometry, depth, spacings_um, tolerance, progress, say, reaso
         depths.append(float(ds["ablation_depth"]) * 1e6)
         say(f"spacing {dx:g} um: depth {depths[-1]:.4f} um ({ds.attrs['n_steps']} steps, "
             f"{time.perf_counter() - start:.1f} s)")
-        if settled(depths, tolerance):
+        if check_refinement(done, depths, tolerance).converged:
             break
     return done, depths, ds, False
 
@@ -251,9 +317,11 @@ def _annotate(ds, p: Prediction, scene):
         refinement_depth=_var(("refinement",), np.asarray(p.depths_um) * 1e-6, "m",
                               "ablation depth at each refinement step of the prediction"),
         discretisation_error=_var((), p.discretisation_error_um * 1e-6, "m",
-                                  "discretisation error of the prediction: |depth at the finest two spacings|"),
+                                  "discretisation error of the prediction: grid convergence index of the finest "
+                                  "three spacings (sphablate.prediction.check_refinement)"),
         prediction_converged=_var((), np.int8(p.converged), "1",
-                                  "1 when the finest two depths agree within numerics.depth_tolerance"),
+                                  "1 when the refinement's order is established and its error within "
+                                  "numerics.depth_tolerance"),
     )
     ds.attrs.update(prediction_geometry=p.geometry, prediction_spacing_um=p.spacing_um,
                     prediction_column_depth_um=p.column_depth_um, prediction_reasons="\n".join(p.reasons),

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from sphablate import cli
-from sphablate.prediction import column_depth_um, predict, prediction_scene, settled
+from sphablate.prediction import MAX_ORDER, check_refinement, column_depth_um, predict, prediction_scene
 from sphablate.scene import Scene
 from sphablate.solver import simulate
 from sphablate.verification.finite_volume import solve_ablation
@@ -18,14 +18,35 @@ def _laser(wavelength, pulse, fluence, **extra):
                                       "fluence_J_cm2": fluence}, **extra})
 
 
-def testsettled_needs_three_spacings_and_shrinking_differences():
-    assert not settled([1.0, 1.0], 0.02)
-    assert settled([1.2, 1.05, 1.04], 0.02)
-    assert not settled([1.2, 1.19, 1.17], 0.02)  # within 2 % but the difference grew
-    assert not settled([1.3, 1.1, 1.0], 0.02)    # shrinking but 10 % apart
-    assert settled([0.0, 0.0, 0.0], 0.02)        # nothing removed at any spacing
-    assert settled([0.0026, 0.0035, 0.0040], 0.02)  # 4 nm of evaporation: 0.5 nm apart, within 2 nm
-    assert not settled([0.0020, 0.0030, 0.0055], 0.02)  # 2.5 nm apart, and the difference grew
+def test_the_refinement_check_needs_an_established_order_and_a_bound_within_the_tolerance():
+    dx = [0.2, 0.1, 0.05, 0.025]
+    assert not check_refinement(dx[:2], [1.0, 1.0], 0.02).converged          # two spacings: no order
+    assert check_refinement(dx[:3], [0.0, 0.0, 0.0], 0.02).converged         # nothing removed at any spacing
+    assert check_refinement(dx[:3], [0.0026, 0.0035, 0.0040], 0.02).converged  # 4 nm of evaporation, within 2 nm
+    assert not check_refinement(dx[:3], [0.0020, 0.0030, 0.0055], 0.02).converged  # 2.5 nm apart, growing
+    assert not check_refinement(dx[:3], [1.2, 1.19, 1.17], 0.02).converged   # within 2 % but the difference grew
+    assert not check_refinement(dx[:3], [1.3, 1.1, 1.0], 0.02).converged     # first order, 0.1 still to go
+    # oscillating: no order; converged only within the tolerance, the spread its error
+    oscillating = check_refinement(dx, [1.0096, 0.9157, 0.8161, 0.8432], 0.02)
+    assert not oscillating.converged and oscillating.status == "oscillatory"
+    settled = check_refinement(dx, [0.4531, 0.4435, 0.4504, 0.4478], 0.02)
+    assert settled.converged and settled.error == pytest.approx(0.4504 - 0.4435)
+    # an onset sequence that stops while still moving (1064 nm / 5 ns, 20 nm criterion, order ~0.4)
+    slow = check_refinement([0.2, 0.1, 0.05, 0.025], [6.37, 6.04, 5.92, 5.83], 0.02, absolute=0.06)
+    assert not slow.converged and slow.order < 0.5, slow
+
+
+@pytest.mark.parametrize("order", [0.6, 1.0, 1.6, 2.5])
+def test_the_refinement_error_bounds_the_distance_to_the_limit(order):
+    """For depths d = d* + c dx^p, the bound covers |d_finest - d*| at every order, conservatively where the
+    order is above the scheme's first order (not confirmed: safety factor 3)."""
+    limit, dx = 2.0, [0.2, 0.1, 0.05]
+    depths = [limit + 0.4 * x ** order for x in dx]
+    check = check_refinement(dx, depths, 0.02)
+    assert check.order == pytest.approx(order)
+    assert check.error >= abs(depths[-1] - limit)
+    if order > MAX_ORDER:
+        assert check.error >= 3 * abs(depths[-1] - depths[-2]) - 1e-15
 
 
 def test_flat_spot_is_a_column_deep_enough_and_the_round_spot_of_a_wide_beam_its_axis_column():
@@ -43,40 +64,61 @@ def test_flat_spot_is_a_column_deep_enough_and_the_round_spot_of_a_wide_beam_its
     assert prediction_scene(average, 0.05).get("laser.fluence_J_cm2") == pytest.approx(20.0)
 
 
-def test_held_front_is_the_paper_rule_where_nothing_is_ejected():
-    """515 nm / 10 ns / 7.5 J/cm2 (evaporation only): the held front changes nothing, bitwise."""
+def test_held_fronts_are_the_paper_rule_where_nothing_is_ejected():
+    """515 nm / 10 ns / 7.5 J/cm2 (evaporation only): neither held front changes anything, bitwise."""
     base = _laser(515, 10, 7.5, domain={"dimension": 1, "size_um": [6.0], "spacing_um": 0.1, "boundary_layers": 4})
-    held = simulate(base.with_updates({"numerics.phase_explosion_front": "held"}))
     paper = simulate(base.with_updates({"numerics.phase_explosion_front": "particle"}))
-    assert float(held["depth_phase_explosion"]) == 0.0
-    for name in ("ablation_depth", "absorbed_energy", "peak_surface_temperature"):
-        assert float(held[name]) == float(paper[name]), name
+    for front in ("held", "held_conduction"):
+        held = simulate(base.with_updates({"numerics.phase_explosion_front": front}))
+        assert float(held["depth_phase_explosion"]) == 0.0
+        for name in ("ablation_depth", "absorbed_energy", "peak_surface_temperature"):
+            assert float(held[name]) == float(paper[name]), (front, name)
 
 
-def test_held_front_converges_at_0p5ns_where_the_paper_rule_does_not():
+def _column_depths(wavelength, pulse, fluence, front, spacings, definition="window"):
+    out = []
+    for dx in spacings:
+        scene = _laser(wavelength, pulse, fluence, numerics={"phase_explosion_front": front})
+        scene = scene.with_updates({"laser.pulse_duration_definition": definition})
+        out.append(float(simulate(prediction_scene(scene, dx))["ablation_depth"]) * 1e6)
+    return out
+
+
+@pytest.mark.slow
+def test_held_fronts_converge_at_0p5ns_where_the_paper_rule_does_not():
     """1064 nm / 0.5 ns / 20 J/cm2 in 1D: held 2.412 / 2.362 / 2.336 um at 0.1 / 0.05 / 0.025 um (differences
     shrinking, the finest two 1.1 % apart); the paper's rule 1.30 / 1.51 / 2.13 um (the new surface particle
     after each ejection reflects like the solid). Measured in docs/solver.md, Convergence."""
-    def depths(front):
-        out = []
-        for dx in (0.1, 0.05, 0.025):
-            scene = prediction_scene(_laser(1064, 0.5, 20.0, numerics={"phase_explosion_front": front}), dx)
-            out.append(float(simulate(scene)["ablation_depth"]) * 1e6)
-        return out
-
-    held, paper = depths("held"), depths("particle")
-    assert settled(held, 0.02), held
-    assert not settled(paper, 0.02), paper
-    assert abs(held[2] - held[1]) < abs(held[1] - held[0])
+    held, paper = (_column_depths(1064, 0.5, 20.0, front, (0.1, 0.05, 0.025)) for front in ("held", "particle"))
+    assert check_refinement([0.1, 0.05, 0.025], held, 0.02).converged, held
+    assert not check_refinement([0.1, 0.05, 0.025], paper, 0.02).converged, paper
     # the held front absorbs what the continuum absorbs; the paper's rule loses it at every ejection
     assert held[2] > 1.05 * paper[2]
+    conducting = _column_depths(1064, 0.5, 20.0, "held_conduction", (0.0125,))
+    assert conducting[0] == pytest.approx(held[2], rel=0.02)
+
+
+@pytest.mark.slow
+def test_the_conducting_front_ends_with_the_continuum_just_above_the_onset():
+    """515 nm / 10 ns window / 35 J/cm2, just above this laser's onset: the front held while the net flux at 0.91 Tc
+    is positive ends ~2 ns after the continuum's and lands 6.5 % deep at 0.05 um (2.261 against the reference's
+    2.123 um, 8 nm cells), and its bias does not shrink (5.7 % at 0.025 um); the front that counts the conduction
+    into the target is 2.2 % deep at 0.05 um (docs/solver.md)."""
+    scene = _laser(515, 10, 35.0).with_updates({"laser.pulse_duration_definition": "window"})
+    reference = solve_ablation(prediction_scene(scene, 0.2), cell_m=8e-9)["depth"] * 1e6
+    conducting = _column_depths(515, 10, 35.0, "held_conduction", (0.05,))[0]
+    held = _column_depths(515, 10, 35.0, "held", (0.05,))[0]
+    assert conducting == pytest.approx(reference, rel=0.03)
+    assert held > 1.05 * reference
 
 
 def test_predict_reports_its_choices():
     p = predict(_laser(1064, 0.5, 10.0))
     assert p.geometry == "column" and p.converged
     assert p.spacings_um[:3] == [0.2, 0.1, 0.05] and p.spacing_um == p.spacings_um[-1]
-    assert p.discretisation_error_um == pytest.approx(abs(p.depths_um[-1] - p.depths_um[-2]))
+    assert p.discretisation_error_um == pytest.approx(
+        check_refinement(p.spacings_um, p.depths_um, 0.02).error)
+    assert p.discretisation_error_um >= abs(p.depths_um[-1] - p.depths_um[-2])
     assert p.depth_um == pytest.approx(float(p.dataset["ablation_depth"]) * 1e6)
     assert any("1D column" in r for r in p.reasons) and any("converged" in r for r in p.reasons)
     assert p.dataset["refinement_depth"].attrs["units"] == "m"

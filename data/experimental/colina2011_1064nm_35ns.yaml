@@ -10,7 +10,9 @@ doi_note: "No DOI is given in the project reference (datasets.md) or in Zhong et
 laser: "1064 nm Nd:YAG"
 wavelength_nm: 1064
 pulse_duration_ns: 35
-pulse_duration_note: "35 ns"
+# fwhm: the stated duration is the pulse's full width at half maximum; window: the Eq. 12 window (the paper's reading)
+pulse_duration_definition: fwhm
+pulse_duration_note: "35 ns, taken as the FWHM (the convention for a laser's pulse duration: the source read, Zhong et al. 2024, does not say how it is measured)"
 pulse_mode: single
 fluence_range_J_cm2: [9, 46.5]
 source_figure: "Zhong et al. 2024 Fig. 10 (the paper's ref. [23])"

@@ -10,7 +10,9 @@ doi_note: "No DOI is given in the project reference (datasets.md) or in Zhong et
 laser: "532 nm Nd:YVO4"
 wavelength_nm: 532
 pulse_duration_ns: 10
-pulse_duration_note: "10 ns"
+# fwhm: the stated duration is the pulse's full width at half maximum; window: the Eq. 12 window (the paper's reading)
+pulse_duration_definition: fwhm
+pulse_duration_note: "10 ns, taken as the FWHM (the convention for a laser's pulse duration: the source read, Zhong et al. 2024, does not say how it is measured)"
 pulse_mode: single
 fluence_range_J_cm2: [8.7, 21.1]
 source_figure: "Zhong et al. 2024 Fig. 9 (the paper's ref. [23])"

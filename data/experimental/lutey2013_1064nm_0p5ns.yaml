@@ -10,7 +10,9 @@ doi_note: null
 laser: "1064 nm, sub-nanosecond pulsed"
 wavelength_nm: 1064
 pulse_duration_ns: 0.5
-pulse_duration_note: "0.5-0.8 ns reported; 0.5 ns simulated (as in Zhong et al. 2024)"
+# fwhm: the stated duration is the pulse's full width at half maximum; window: the Eq. 12 window (the paper's reading)
+pulse_duration_definition: fwhm
+pulse_duration_note: "0.5-0.8 ns reported; 0.5 ns simulated (as in Zhong et al. 2024), taken as the FWHM (the convention for a laser's pulse duration: the sources read do not say how it is measured)"
 pulse_mode: single
 fluence_range_J_cm2: [0.5, 20]
 source_figure: "Zhong et al. 2024 Fig. 8 (the paper's ref. [22])"

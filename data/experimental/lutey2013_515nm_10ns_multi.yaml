@@ -10,7 +10,9 @@ doi_note: null
 laser: "515 nm, nanosecond pulsed"
 wavelength_nm: 515
 pulse_duration_ns: 10
-pulse_duration_note: "10-12.5 ns reported; 10 ns simulated (as in Zhong et al. 2024)"
+# fwhm: the stated duration is the pulse's full width at half maximum; window: the Eq. 12 window (the paper's reading)
+pulse_duration_definition: fwhm
+pulse_duration_note: "10-12.5 ns reported; 10 ns simulated (as in Zhong et al. 2024), taken as the FWHM (the convention for a laser's pulse duration: the sources read do not say how it is measured)"
 pulse_mode: multi
 fluence_range_J_cm2: [5, 35]
 source_figure: "Zhong et al. 2024 Fig. 7, squares (the paper's ref. [22])"

@@ -2,7 +2,10 @@
 
     I(t) = I_max (t / t_max)^7 exp(7 (1 - t / t_max)),   0 <= t <= tau,  t_max = tau / 2
 
-and I = 0 outside the window. I_max is set so that the integral over the window
+and I = 0 outside the window tau.
+
+The kernels below take the window tau; what a stated pulse duration means (its FWHM or the window) is
+:mod:`sphablate.physics.pulse_duration`. I_max is set so that the integral over the window
 equals the fluence F (docs/physics_notes.md Sec. 2, check value C4):
 
     int_0^tau I dt = I_max t_max G(2),   G(x) = int_0^x s^7 e^{7(1-s)} ds = e^7 P(8, 7x) 7! / 7^8
@@ -23,7 +26,6 @@ import math
 from numba import njit
 
 _ORDER = 7
-
 
 @njit(cache=True)
 def _profile_integral(x):

@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
+from sphablate.physics.pulse_duration import pulse_window_s
 from sphablate.schema import InputError, check_fields, defaults, error, fmt, has, merge
 
 from .spec import AUTO_ERROR_COEFFICIENT, AUTO_SPACINGS_UM, REFERENCE_SPACING_UM, SPEC
@@ -25,7 +26,7 @@ def auto_spacing(data: dict) -> tuple[float, int, str]:
     from sphablate import materials
 
     a = materials.diffusivity_300(data["material"], data["material_parameters"])
-    tau = data["laser"]["pulse_duration_ns"] * 1e-9
+    tau = pulse_window_ns(data["laser"]) * 1e-9
     length_um = math.sqrt(a * tau) * 1e6
     tol = data["numerics"]["depth_tolerance"]
     sink_um = data["domain"]["boundary_layers"] * REFERENCE_SPACING_UM
@@ -115,14 +116,20 @@ def _check_material(data: dict) -> list[str]:
     return []
 
 
+def pulse_window_ns(laser: dict) -> float:
+    """The Eq. 12 window tau [ns] of a scene's ``laser`` section (:func:`sphablate.physics.pulse_duration.
+    pulse_window_s`: the stated duration, or the stated FWHM / 0.44747)."""
+    return pulse_window_s(laser["pulse_duration_ns"], laser.get("pulse_duration_definition", "fwhm")) * 1e9
+
+
 def end_time_ns(data: dict) -> float:
-    """``numerics.end_time_ns``, else the end of the last pulse, (N - 1) / f + tau."""
+    """``numerics.end_time_ns``, else the end of the last pulse's window, (N - 1) / f + tau."""
     end, laser = data["numerics"]["end_time_ns"], data["laser"]
     if end is not None:
         return end
     if laser.get("pulses", 1) > 1 and laser.get("repetition_rate_kHz"):
-        return (laser["pulses"] - 1) * 1e6 / laser["repetition_rate_kHz"] + laser["pulse_duration_ns"]
-    return laser["pulse_duration_ns"]
+        return (laser["pulses"] - 1) * 1e6 / laser["repetition_rate_kHz"] + pulse_window_ns(laser)
+    return pulse_window_ns(laser)
 
 
 def _check_beam(data: dict) -> list[str]:
@@ -143,9 +150,9 @@ def _check_beam(data: dict) -> list[str]:
         if rate is None:
             return [error("laser.repetition_rate_kHz", rate, f"a train of {laser['pulses']} pulses needs a "
                            "repetition rate > 0 (kHz)")]
-        if 1e6 / rate <= laser["pulse_duration_ns"]:
+        if 1e6 / rate <= pulse_window_ns(laser):
             return [error("laser.repetition_rate_kHz", rate, f"the interval 1/f = {1e6 / rate:g} ns must be "
-                           f"longer than the pulse ({laser['pulse_duration_ns']:g} ns)")]
+                           f"longer than the pulse's window ({pulse_window_ns(laser):g} ns)")]
     return []
 
 

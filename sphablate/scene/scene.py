@@ -11,7 +11,7 @@ import yaml
 
 from sphablate.schema import fmt, key_hint, load_yaml, lookup, merge, undot
 
-from .checks import SceneError, auto_spacing, end_time_ns, spacings_per_side, validate
+from .checks import SceneError, auto_spacing, end_time_ns, pulse_window_ns, spacings_per_side, validate
 from .spec import SPEC, VALIDATED_RANGES
 
 __all__ = ["Scene", "Section"]
@@ -303,7 +303,7 @@ class Scene:
 
     @property
     def end_time_s(self) -> float:
-        """Simulated end time (s): ``numerics.end_time_ns``, else the pulse duration."""
+        """Simulated end time (s): ``numerics.end_time_ns``, else the end of the last pulse's window."""
         return end_time_ns(self._data) * 1e-9
 
     @property
@@ -339,10 +339,16 @@ class Scene:
         return 1e-3 / laser["repetition_rate_kHz"] if laser["pulses"] > 1 else math.inf
 
     @property
+    def pulse_window_s(self) -> float:
+        """The Eq. 12 window tau [s] of one pulse: ``laser.pulse_duration_ns`` itself (``pulse_duration_definition:
+        window``) or that FWHM / 0.44747 (``fwhm``; :mod:`sphablate.physics.pulse_duration`)."""
+        return pulse_window_ns(self._data["laser"]) * 1e-9
+
+    @property
     def pulse_windows_s(self) -> list[tuple[float, float]]:
         """(start, end) [s] of each pulse, k / f and k / f + tau, that ends within the run."""
         laser, end = self._data["laser"], self.end_time_s
-        tau, period = laser["pulse_duration_ns"] * 1e-9, self.pulse_period_s
+        tau, period = self.pulse_window_s, self.pulse_period_s
         starts = [k * period if k else 0.0 for k in range(laser["pulses"])]
         return [(start, start + tau) for start in starts if start + tau <= end * (1 + 1e-12)]
 

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from typing import Any
 
+from sphablate.physics.pulse_duration import PULSE_DURATION_DEFINITIONS
 from sphablate.schema import Bool, Choice, Mapping, Number, NumberList, NumberOrAuto, Param, Text
 
 __all__ = ["AUTO_ERROR_COEFFICIENT", "AUTO_SPACINGS_UM", "REFERENCE_SPACING_UM", "SECTIONS", "SPEC",
@@ -20,12 +21,16 @@ SPEC: dict[str, Any] = {
         Mapping()),
     "laser": {
         "wavelength_nm": Param(515, "laser wavelength", Number(200, 2000, unit="nm")),
-        "pulse_duration_ns": Param(10, "pulse duration tau (at most 1 ms: beyond, nothing is nanosecond ablation)",
-                                   Number(0, 1e6, low_open=True, unit="ns")),
+        "pulse_duration_ns": Param(10, "pulse duration, as pulse_duration_definition says (at most 1 ms: beyond, "
+                                   "nothing is nanosecond ablation)", Number(0, 1e6, low_open=True, unit="ns")),
+        "pulse_duration_definition": Param(
+            "fwhm", "what pulse_duration_ns is: fwhm (the full width at half maximum of the Eq. 12 profile, a "
+            "laser's pulse duration by convention; its window is 2.235x longer) or window (the Eq. 12 window "
+            "tau itself, peak at tau/2: the paper's reading, I_max = 2.154 F / tau)", Choice(*PULSE_DURATION_DEFINITIONS)),
         "fluence_J_cm2": Param(7.5, "pulse fluence over the irradiated area (at most 10 kJ/cm2, 200x the paper's "
                                "largest: beyond, the depth bound overflows)", Number(0, 1e4, unit="J/cm2")),
         "temporal_profile": Param(
-            "zhong2024", "Eq. 12 of Zhong et al. 2024 on 0 <= t <= tau, peak at tau/2, "
+            "zhong2024", "Eq. 12 of Zhong et al. 2024 on its window 0 <= t <= tau, peak at tau/2, "
             "normalised to the fluence", Choice("zhong2024")),
         "spatial_profile": Param(
             "flat", "fluence over the surface: flat (the whole irradiated area: the paper), gaussian "
@@ -126,12 +131,14 @@ SPEC: dict[str, Any] = {
             "of the surface particle and the one below to its top face, at most T_c)",
             Choice("particle", "extrapolated")),
         "phase_explosion_front": Param(
-            "held", "the surface temperature once phase explosion has begun in a column: held (0.91 T_c, the "
-            "removal front's temperature, while the surface particle keeps gaining heat, then the particle's again: "
-            "the continuum's front, converges at 0.5 ns at 20x coarser spacings; identical where nothing is "
-            "ejected) or particle (the surface particle's, so each ejection exposes the mean of a colder particle "
-            "that reflects like the solid: the paper's literal rule)",
-            Choice("particle", "held")),
+            "held_conduction", "the surface temperature once phase explosion has begun in a column: "
+            "held_conduction (0.91 T_c, the removal front's temperature, while the surface particle still gains "
+            "heat, the conduction into the target included: the continuum's front, its end too; then the "
+            "particle's again), held (0.91 T_c while the net flux at 0.91 T_c is positive, conduction left out: "
+            "ends late, 4-11 % deep at 10 ns just above the onset), or particle (the surface particle's, so each "
+            "ejection exposes the mean of a colder particle that reflects like the solid: the paper's literal "
+            "rule; identical to both where nothing is ejected)",
+            Choice("particle", "held", "held_conduction")),
         "free_surface": Param(
             "open", "the kernel support at the free surface: open (truncated: the paper) or mirror (each missing "
             "neighbour above the surface is the mirror image of a particle below, as an extra pair that "

@@ -18,10 +18,12 @@ One step from t to t + dt (Zhong et al. 2024, Secs 3.1-3.4):
    fraction f absorbs the fraction f and the one below it 1 - f (linear absorption
    over one spacing of material); with the divergence rule (Eq. 13) it is shared
    equally by the column's particles whose div r < 0.8 d (2.4 in 3D). With
-   ``phase_explosion_front: held``, T_s is 0.91 T_c in a column from an ejection on, for as long as
-   the light would still drive a surface at 0.91 T_c (its net flux (1 - R) I - L_v mdot - q_loss
-   there is positive): the removal front's temperature, not the mean of the particle the last
-   ejection exposed.
+   ``phase_explosion_front: held_conduction`` (``held``), T_s is 0.91 T_c in a column from an ejection
+   on, for as long as the surface particle would still gain heat under a surface at 0.91 T_c: its
+   net flux (1 - R) I - L_v mdot - q_loss there times the area plus the conduction power P_i into
+   the particle (the last sweep's, negative while heat flows into the target) is positive (``held``:
+   the net flux alone, conduction left out); then the particle's temperature again until the next
+   ejection. The removal front's temperature, not the mean of the particle the last ejection exposed.
 4. dt = min(max step, |dT| limit, diffusion limit m_i c_p,i / sum_j c_ij (the
    bound under which the explicit update keeps the maximum principle), mass-loss
    limit f_max m_0 / (mdot A), time left to the next output). The sums c_ij are
@@ -74,7 +76,7 @@ STEP_CONFIG_GROUPS = {
     # area [m^(d-1)], the surface-detection threshold of Eq. 13, the 300 K density [kg/m3], the particle mass [kg]
     "geometry": ("nx", "ny", "nz", "dimension", "boundary_layers", "spacing", "measure", "area",
                  "divergence_threshold", "rho0", "m0"),
-    # wavelength [m], solid reflectivity [1], peak fluence F0 [J/m2], duration tau [s], pulses N and their period
+    # wavelength [m], solid reflectivity [1], peak fluence F0 [J/m2], the Eq. 12 window tau [s], pulses N and their period
     # 1/f [s], the droplets' mass absorption [m2/kg] (plume shielding; 0 without), the share of the light the
     # roughness reflects twice [1]
     "laser": ("wavelength", "solid_reflectivity", "fluence", "duration", "pulses", "period", "droplet_absorption",
@@ -82,7 +84,7 @@ STEP_CONFIG_GROUPS = {
     # the physics and numerics switches, and serial: plain loops instead of parallel regions (one thread)
     "switches": ("fresnel", "evaporation", "phase_explosion", "heat_loss", "lattice_density", "voxel",
                  "interval_pairs", "beer_lambert", "mirror_surface", "extrapolated_surface", "plume_shielding",
-                 "held_front", "implicit_dark", "serial"),
+                 "held_front", "front_conduction", "implicit_dark", "serial"),
     # the largest step [s] in a pulse and between pulses, temperature change [K] and mass fraction [1] per step
     "limits": ("max_dt", "max_dT", "max_mass_fraction", "max_dt_dark"),
 }
@@ -101,7 +103,7 @@ def step_config(scene, lattice, droplet_absorption, serial=True):
                     spacing=lattice.spacing, measure=lattice.particle_measure, area=lattice.column_area,
                     divergence_threshold=0.8 * lattice.dimension, rho0=rho0, m0=rho0 * lattice.particle_measure)
     laser = dict(wavelength=las.wavelength_nm * 1e-9, solid_reflectivity=scene.solid_reflectivity(),
-                 fluence=scene.peak_fluence_J_m2, duration=las.pulse_duration_ns * 1e-9, pulses=las.pulses,
+                 fluence=scene.peak_fluence_J_m2, duration=scene.pulse_window_s, pulses=las.pulses,
                  period=scene.pulse_period_s, droplet_absorption=droplet_absorption,
                  double_reflection_fraction=scene.double_reflection_fraction)
     switches = dict(
@@ -111,7 +113,8 @@ def step_config(scene, lattice, droplet_absorption, serial=True):
         interval_pairs=phy.dielectric_transition and phy.dielectric_transition_pairs == "interval",
         beer_lambert=num.laser_absorption == "beer_lambert", mirror_surface=num.free_surface == "mirror",
         extrapolated_surface=num.surface_temperature == "extrapolated", plume_shielding=phy.plume_shielding,
-        held_front=num.phase_explosion_front == "held", implicit_dark=num.dark_time_stepping == "implicit",
+        held_front=num.phase_explosion_front in ("held", "held_conduction"),
+        front_conduction=num.phase_explosion_front == "held_conduction", implicit_dark=num.dark_time_stepping == "implicit",
         serial=serial)
     limits = dict(max_dt=num.max_time_step_s, max_dT=num.max_temperature_change_K,
                   max_mass_fraction=num.max_mass_loss_fraction,
@@ -332,7 +335,7 @@ def surface_reflectivity(Ts, cfg, p):
 
 @njit(cache=True, inline="always")
 def _surface_of_column(a, I_t, cfg, p, particles, fields, stencil, columns, n_shares, R_col, mdot_col, loss_col,
-                       front, source):
+                       front, source, P, index):
     """:func:`surface_rates` of irradiated column ``a``. Inlined into both loops (as a call it passes every array of
     its bundles as a separate argument, which cost a 3D box twice the stage's time once StepConfig grew), so it
     writes only the arrays it takes, each bound to a name before the loop (writes through a bundle in a ``prange``
@@ -350,10 +353,13 @@ def _surface_of_column(a, I_t, cfg, p, particles, fields, stencil, columns, n_sh
     Ts = surface_temperature(i, top[c] + 1 < last, cfg, p, particles.mfrac, particles.state, T)
     if cfg.held_front and front[a]:
         T_pe = p.phase_explosion_fraction * p.critical_temperature
-        if net_surface_flux(T_pe, incident, cfg, p) > 0.0:
+        gain = net_surface_flux(T_pe, incident, cfg, p) * cfg.area
+        if cfg.front_conduction:
+            gain += P[index[i]]
+        if gain > 0.0:
             Ts = T_pe
         else:
-            front[a] = 0  # the light no longer holds the surface at 0.91 T_c: the front stops
+            front[a] = 0  # the surface can no longer be held at 0.91 T_c: the front stops
     R = surface_reflectivity(Ts, cfg, p)
     mdot = evaporation_flux(Ts, p) if (cfg.evaporation and Ts >= p.melting_point) else 0.0
     loss = heat_loss_flux(Ts, p) * cfg.area if cfg.heat_loss else 0.0
@@ -368,10 +374,11 @@ def _surface_of_column(a, I_t, cfg, p, particles, fields, stencil, columns, n_sh
 
 
 @njit(parallel=True, cache=True)
-def surface_rates(t, cfg, p, particles, fields, stencil, columns):
+def surface_rates(t, cfg, p, particles, fields, stencil, columns, sp, padded):
     """Per irradiated column at time t [s], the reflectivity, evaporation flux, heat loss and
     the particles sharing the surface energy (columns.R, mdot, loss, n_shares, share_index, share), and
-    the surface power [W] at t added to fields.source (for the step size)."""
+    the surface power [W] at t added to fields.source (for the step size). ``held_conduction`` reads the surface
+    particle's conduction power from the last sweep (padded.P at sp.index)."""
     I_t = train_intensity(t, cfg.fluence, cfg.duration, cfg.pulses, cfg.period)
     # one statement per array, before the prange: writes through a tuple are lost (see .state)
     n_shares = columns.n_shares
@@ -380,14 +387,16 @@ def surface_rates(t, cfg, p, particles, fields, stencil, columns):
     loss_col = columns.loss
     front = columns.front
     source = fields.source
+    P = padded.P
+    index = sp.index
     if cfg.serial:
         for a in range(columns.number.size):
             _surface_of_column(a, I_t, cfg, p, particles, fields, stencil, columns, n_shares, R_col, mdot_col,
-                               loss_col, front, source)
+                               loss_col, front, source, P, index)
     else:
         for a in prange(columns.number.size):
             _surface_of_column(a, I_t, cfg, p, particles, fields, stencil, columns, n_shares, R_col, mdot_col,
-                               loss_col, front, source)
+                               loss_col, front, source, P, index)
 
 
 @njit(cache=True, inline="always")
@@ -710,7 +719,7 @@ def phase_explosion(t_end, cfg, p, particles, columns, audit):
     columns.peak, then phase explosion: surface
     particles at or above 0.91 T_c are flagged EJECTED at t_end [s] with the Eq. 14 velocity, their
     enthalpy [J] into audit.ejected, and the particle below becomes the surface; with
-    ``phase_explosion_front: held`` the column's front starts (columns.front = 1)."""
+    ``phase_explosion_front: held`` or ``held_conduction`` the column's front starts (columns.front = 1)."""
     h, mfrac, state = particles.h, particles.mfrac, particles.state
     number, top, peak = columns.number, columns.top, columns.peak
     nz = cfg.nz
@@ -787,7 +796,7 @@ def advance(t_stop, t_cap, max_steps, cfg, p, sp, particles, fields, stencil, co
         t = clock.t[()]
         depth = working_depth(cfg, sp, columns, clock)
         update_properties(cfg, p, depth, particles, fields, sp, padded)
-        surface_rates(t, cfg, p, particles, fields, stencil, columns)
+        surface_rates(t, cfg, p, particles, fields, stencil, columns, sp, padded)
         if cfg.implicit_dark and relaxed(t, cfg, p, particles, fields, columns):  # cooling between pulses
             update_properties(cfg, p, cfg.nz, particles, fields, sp, padded)
             dt = dark_step(t, t_cap, cfg, p, stencil, particles, fields, columns, clock, audit)

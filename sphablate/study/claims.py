@@ -75,8 +75,8 @@ def claim_settings(overrides: dict | None) -> dict:
 # --------------------------------------------------------------------------
 
 
-def intensity_GW_cm2(fluence_J_cm2, pulse_duration_ns):
-    """Peak intensity I_max [GW/cm2] of the Eq. 12 pulse: 2.154 F / tau.
+def intensity_GW_cm2(fluence_J_cm2, pulse_window_ns):
+    """Peak intensity I_max [GW/cm2] of the Eq. 12 pulse of window tau [ns]: 2.154 F / tau.
 
     Uses :func:`sphablate.physics.laser.peak_intensity` (so the factor is the solver's).
 
@@ -87,15 +87,15 @@ def intensity_GW_cm2(fluence_J_cm2, pulse_duration_ns):
 
     factor = peak_intensity(1.0, 1.0)  # I_max per unit F / tau
     # J/cm2 per ns = GW/cm2
-    return factor * np.asarray(fluence_J_cm2, dtype=float) / np.asarray(pulse_duration_ns, dtype=float)
+    return factor * np.asarray(fluence_J_cm2, dtype=float) / np.asarray(pulse_window_ns, dtype=float)
 
 
 def intensity_on_cube(depths: xr.Dataset) -> xr.DataArray:
     """I_max [GW/cm2] on (dataset, fluence)."""
-    values = intensity_GW_cm2(depths["fluence"].values[None, :], depths["pulse_duration_ns"].values[:, None])
+    values = intensity_GW_cm2(depths["fluence"].values[None, :], depths["pulse_window_ns"].values[:, None])
     return xr.DataArray(values, dims=("dataset", "fluence"),
                         coords={"dataset": depths["dataset"], "fluence": depths["fluence"]},
-                        attrs={"units": "GW/cm2", "long_name": "peak intensity 2.154 F / tau"})
+                        attrs={"units": "GW/cm2", "long_name": "peak intensity 2.154 F / tau (tau the Eq. 12 window)"})
 
 
 def verdict_word(agrees: bool | None) -> str:
@@ -404,7 +404,7 @@ def check_c7(depths: xr.Dataset, dataset: str = "lutey2013_1064nm_0p5ns", varian
     d = depths["ablation_depth"].sel(dataset=dataset, variant=variant)
     f = d["fluence"].values
     keep = np.isfinite(d.values) & (f >= lo - 1e-9) & (f <= hi + 1e-9)
-    tau = float(depths["pulse_duration_ns"].sel(dataset=dataset))
+    tau = float(depths["pulse_window_ns"].sel(dataset=dataset))
     intensity = intensity_GW_cm2(f[keep], tau)
     fit = linear_fit(intensity, d.values[keep])
     numbers = {"dataset": dataset, "variant": variant, "fluences_J_cm2": f[keep].tolist(),

@@ -17,6 +17,7 @@ import xarray as xr
 
 from sphablate.analysis.metrics import metrics_table
 from sphablate.io import provenance_attrs
+from sphablate.physics.pulse_duration import pulse_window_s
 from sphablate.scene import Scene
 
 from .plan import Plan, model_names, simulated_fluence
@@ -38,9 +39,9 @@ COLLECTED = {
                                   "plume's transmission on the beam axis first falls below 0.99"),
     # predictions only (NaN for readings, which are run at their own spacing as given)
     "discretisation_error": ("discretisation_error", 1e6, "um", "discretisation error of the predicted depth: the "
-                             "difference between its finest two spacings (NaN: a reading, not estimated)"),
-    "prediction_converged": ("converged", 1.0, "1", "1: the prediction's finest two depths agree within "
-                             "numerics.depth_tolerance and the differences shrink; 0: not; NaN: a reading"),
+                             "grid convergence index of its finest three spacings (NaN: a reading, not estimated)"),
+    "prediction_converged": ("converged", 1.0, "1", "1: the prediction's order of convergence is "
+                             "established and its error within numerics.depth_tolerance; 0: not; NaN: a reading"),
 }
 
 
@@ -188,7 +189,18 @@ def depth_cube(plan: Plan, run_values: dict[tuple, dict[str, float]]) -> xr.Data
         "pulse_duration_ns": (
             "dataset",
             [c.pulse_duration_ns for c in cards],
-            {"units": "ns", "long_name": "pulse duration"},
+            {"units": "ns", "long_name": "pulse duration as the card states it (pulse_duration_definition)"},
+        ),
+        "pulse_duration_definition": (
+            "dataset",
+            [c.pulse_duration_definition for c in cards],
+            {"long_name": "what pulse_duration_ns is: fwhm (the Eq. 12 profile's full width at half maximum) or "
+                          "window (the Eq. 12 window, the paper's reading)"},
+        ),
+        "pulse_window_ns": (
+            "dataset",
+            [pulse_window_s(c.pulse_duration_ns, c.pulse_duration_definition) * 1e9 for c in cards],
+            {"units": "ns", "long_name": "Eq. 12 window of the card's pulse, the one its predictions run"},
         ),
         "title": ("dataset", [c.title for c in cards], {"long_name": "title of the dataset (its card)"}),
     }

@@ -339,12 +339,13 @@ def validated_scene(scene: dict, what: str) -> tuple[dict, int | str]:
 def dataset_scene(config: dict, card: Card, dataset: str) -> tuple[str, dict]:
     """(condition name, base scene) of a dataset: the one merge chain of every sub-study.
 
-    ``config.scene`` <- the card's laser (wavelength, pulse duration, solid reflectivity, beam) <-
+    ``config.scene`` <- the card's laser (wavelength, pulse duration and its definition, solid reflectivity, beam) <-
     the dataset's ``datasets.options.<id>.scene``. Variants or readings and fluences go on top.
     """
     options = config["datasets"].get("options") or {}
     own_scene = undot((options.get(dataset) or {}).get("scene") or {})
-    laser = {"wavelength_nm": card.wavelength_nm, "pulse_duration_ns": card.pulse_duration_ns}
+    laser = {"wavelength_nm": card.wavelength_nm, "pulse_duration_ns": card.pulse_duration_ns,
+             "pulse_duration_definition": card.pulse_duration_definition}
     if card.solid_reflectivity is not None:
         laser["solid_reflectivity"] = card.solid_reflectivity
     laser.update(card.beam)

@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from sphablate.scene.checks import end_time_ns
 from sphablate.schema import merge, undot
 
 from .plan import Plan, Run, StudyError, make_plan, simulated_fluence, validated_scene
@@ -50,7 +51,7 @@ def make_stability_plan(config: dict, plan: Plan | None = None, basedir: str | P
         for fluence in sorted({simulated_fluence(f) for f in sweep["fluences_J_cm2"]}):
             scene = merge(scene0, {"laser": {"fluence_J_cm2": fluence}})
             data, dimension = validated_scene(scene, f"stability sweep {name}, {fluence:g} J/cm2")
-            end_ns = data["numerics"]["end_time_ns"] or data["laser"]["pulse_duration_ns"]
+            end_ns = end_time_ns(data)
             # one snapshot at the end time (<= end time by construction: the scene stays valid)
             data = merge(data, {"output": {"snapshot_times_ns": [float(end_ns)]}})
             run = Run(name, STABILITY_VARIANT, fluence, data, dimension)

@@ -328,7 +328,7 @@ def solve_ablation(scene, cell_m: float = 1e-9, uniform_m: float | None = None, 
     table = np.full((samples, 3), np.nan)
     audit = np.zeros(len(AUDIT))
     state = np.zeros(5)
-    _march(h, widths, material.params, rho0, end, scene.peak_fluence_J_m2, las.pulse_duration_ns * 1e-9,
+    _march(h, widths, material.params, rho0, end, scene.peak_fluence_J_m2, scene.pulse_window_s,
            las.pulses, scene.pulse_period_s if las.pulses > 1 else 1.0, wavelength, solid_R,
            phy.fresnel_reflectivity, scene.double_reflection_fraction, phy.heat_loss,
            deposition == "beer_lambert", phy.density_in_conduction == "lattice",

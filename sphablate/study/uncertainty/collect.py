@@ -191,8 +191,8 @@ def collect_uncertainty(plan: UncertaintyPlan, parts: dict, predictions: dict | 
 
 
 def _discretisation_errors(plan: UncertaintyPlan, predictions: dict, datasets: list, fluences: list) -> dict:
-    """``discretisation_error_nominal`` (and ``_reference``) [um] on (dataset, fluence): |depth at the finest two
-    spacings| of each nominal prediction, read from its file (run key -> Dataset or path)."""
+    """``discretisation_error_nominal`` (and ``_reference``) [um] on (dataset, fluence): the discretisation
+    error of each nominal prediction (the grid convergence index of its finest three spacings), read from its file (run key -> Dataset or path)."""
     import xarray as xr
 
     out = {}
@@ -213,8 +213,8 @@ def _discretisation_errors(plan: UncertaintyPlan, predictions: dict, datasets: l
                     if fluence in cond.dataset_fluences[dataset]:
                         error[datasets.index(dataset), fluences.index(fluence)] = value
         out[f"discretisation_error_{suffix}"] = (("dataset", "fluence"), error, {
-            "units": "um", "long_name": f"discretisation error of the nominal prediction of {variant} (|depth at "
-            "its finest two spacings|), taken for every sample run at its spacing"})
+            "units": "um", "long_name": f"discretisation error of the nominal prediction of {variant} (grid "
+            "convergence index of its finest three spacings), taken for every sample run at its spacing"})
     return out
 
 

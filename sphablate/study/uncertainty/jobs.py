@@ -30,11 +30,12 @@ RUN_OUTPUTS = {
 
 
 
-def c8_observables(run, pulse_duration_ns: float) -> dict:
-    """What the C8 test needs from a run Dataset of a pulse of ``pulse_duration_ns``: the depth at the pulse
-    peak and when the axis surface first reaches 0.7, 0.8 and 0.91 Tc and its peak (NaN: never)."""
+def c8_observables(run, pulse_window_s: float) -> dict:
+    """What the C8 test needs from a run Dataset of a pulse whose Eq. 12 window is ``pulse_window_s`` [s]: the
+    depth at the pulse peak (half the window) and when the axis surface first reaches 0.7, 0.8 and 0.91 Tc and its
+    peak (NaN: never)."""
     t = run["time"].values
-    peak = 0.5 * pulse_duration_ns * 1e-9
+    peak = 0.5 * pulse_window_s
     tc = float(run.attrs["critical_temperature_K"])
     temperature = run["surface_temperature"].values
 
@@ -84,7 +85,7 @@ def run_job(params: str, spacings_um, progress=None):
                 values[name][i, k] = float(run[name])
             for name in ("depth_limited_by_box", "wall_time_s", "critical_temperature_K"):
                 values[name][i, k] = float(run.attrs[name])
-            for name, value in c8_observables(run, scene.laser.pulse_duration_ns).items():
+            for name, value in c8_observables(run, scene.pulse_window_s).items():
                 values[name][i, k] = value
             if progress:
                 progress(i * shape[1] + k + 1, total, f"sample {sample} at {fluence:g} J/cm2: "
