@@ -1,11 +1,13 @@
 """The model-form net: the prediction against the continuum reference where the physics changes regime.
 
-For each laser (the five datasets' and 1064 nm / 5 ns), the continuum reference's own phase-explosion onset F_pe is
-found first (:func:`sphablate.verification.finite_volume.solve_ablation`, a bisection in log F to 1 %); the net is
+For each laser (the five datasets' and 1064 nm / 5 ns, each duration the pulse's FWHM as the cards read it), the
+continuum reference's own phase-explosion onset F_pe is
+found first (:func:`sphablate.verification.finite_volume.solve_ablation` at twice the cell size, a bisection in
+log F to 2 %); the net is
 then ten peak fluences: three with evaporation only (0.4, 0.7, 0.9 F_pe), four in the first 30 % above the onset
 (1.02, 1.1, 1.2, 1.3 F_pe) and three up to the top of the laser's range (or 3 F_pe where the onset lies above it).
 At each, the prediction (:func:`sphablate.prediction.predict`, the scene's defaults) and the reference at ``--cell-nm``
-cells, and whether the prediction is within max(3 %, its discretisation error, 2 nm) of the reference.
+cells (half of it for a crater shallower than 0.4 um), and whether the prediction is within max(3 %, its discretisation error, 2 nm) of the reference.
 
 Usage::
 
@@ -29,10 +31,12 @@ from sphablate.scene import Scene
 from sphablate.verification.finite_volume import solve_ablation
 
 #: (wavelength nm, pulse duration ns, top of the fluence range J/cm2): the datasets' lasers and 1064 nm / 5 ns
-LASERS = {"515/10": (515, 10, 35.0), "1064/0.5": (1064, 0.5, 20.0), "532/10": (532, 10, 21.1),
-          "1064/35": (1064, 35, 46.5), "1064/5": (1064, 5, 46.5)}
+LASERS = {"1064/0.5": (1064, 0.5, 20.0), "532/10": (532, 10, 21.1), "515/10": (515, 10, 35.0),
+          "1064/5": (1064, 5, 46.5), "1064/35": (1064, 35, 46.5)}
 #: the net's fluences as multiples of the reference's onset (evaporation only, the first 30 % above)
 BELOW, ABOVE = (0.4, 0.7, 0.9), (1.02, 1.1, 1.2, 1.3)
+#: depths [um] below which the reference is solved again at half the cell (its front moves a cell at a time)
+SHALLOW_UM = 0.4
 #: the relative agreement the net asks for (or the discretisation error, or ABSOLUTE_TOLERANCE_UM)
 RELATIVE = 0.03
 
@@ -43,12 +47,18 @@ def reference(scene, fluence, cell_nm):
     return solve_ablation(prediction_scene(at, 0.2), cell_m=cell_nm * 1e-9)
 
 
-def reference_onset(scene, cell_nm, low=0.05, high=400.0, resolution=0.01):
-    """The reference's phase-explosion onset [J/cm2]: the geometric centre of its final bracket."""
+def reference_onset(scene, cell_nm, top, resolution=0.02, most=400.0):
+    """The reference's phase-explosion onset [J/cm2]: the geometric centre of its final bracket, sought from
+    [top / 8, top] (top the laser's range), doubled while no phase explosion shows, up to ``most``; NaN above it."""
     def shows(f):
         return reference(scene, f, cell_nm)["depth_phase_explosion"] > 0
-    if not shows(high):
-        return math.nan
+    low, high = top / 8, top
+    while not shows(high):
+        if high >= most:
+            return math.nan
+        low, high = high, min(most, 2 * high)
+    while shows(low):
+        low /= 2
     while high / low > 1 + resolution:
         middle = math.sqrt(low * high)
         low, high = (low, middle) if shows(middle) else (middle, high)
@@ -69,14 +79,15 @@ def main():
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                         help="a scene override for the prediction and the reference (e.g. "
                              "numerics.phase_explosion_front=held)")
-    parser.add_argument("--cell-nm", type=float, default=8.0, help="the reference's cell size [nm]")
+    parser.add_argument("--cell-nm", type=float, default=8.0,
+                        help="the reference's cell size [nm] (halved for a crater shallower than 0.4 um)")
     parser.add_argument("--out", default="model_form_net.csv")
     args = parser.parse_args()
     overrides = {}
     for item in args.set:
         key, _, value = item.partition("=")
         overrides[key] = float(value) if value.replace(".", "", 1).replace("e-", "", 1).isdigit() else value
-    fields = ["laser", "fluence_J_cm2", "onset_reference_J_cm2", "reference_depth_um", "reference_pe_um",
+    fields = ["laser", "fluence_J_cm2", "onset_reference_J_cm2", "reference_cell_nm", "reference_depth_um", "reference_pe_um",
               "depth_um", "discretisation_error_um", "converged", "spacing_um", "depths_um", "difference",
               "within", "predict_wall_s", "reference_wall_s", "settings"]
     new = not os.path.exists(args.out)
@@ -89,13 +100,18 @@ def main():
         for name in args.lasers:
             wavelength, pulse, top = LASERS[name]
             scene = Scene.from_dict({"laser": {"wavelength_nm": wavelength, "pulse_duration_ns": pulse,
-                                               "fluence_J_cm2": 1.0}}).with_updates(overrides)
+                                               "pulse_duration_definition": "fwhm", "fluence_J_cm2": 1.0}})
+            scene = scene.with_updates(overrides)
             start = time.perf_counter()
-            onset = reference_onset(scene, args.cell_nm)
+            onset = reference_onset(scene, 2 * args.cell_nm, top)  # the bracket's ends only: coarser cells
             print(f"{name}: reference onset {onset:.4g} J/cm2 ({time.perf_counter() - start:.0f} s)", flush=True)
             for fluence in net_fluences(onset, top):
                 start = time.perf_counter()
-                ref = reference(scene, fluence, args.cell_nm)
+                cell = args.cell_nm
+                ref = reference(scene, fluence, cell)
+                if ref["depth"] < SHALLOW_UM * 1e-6:  # a shallow crater: the front resolved to a finer cell
+                    cell = cell / 2
+                    ref = reference(scene, fluence, cell)
                 ref_wall = time.perf_counter() - start
                 start = time.perf_counter()
                 p = predict(scene.with_updates({"laser.fluence_J_cm2": fluence}))
@@ -103,7 +119,7 @@ def main():
                 ref_um = ref["depth"] * 1e6
                 gap = p.depth_um - ref_um
                 allowed = max(RELATIVE * ref_um, p.discretisation_error_um, ABSOLUTE_TOLERANCE_UM)
-                row = dict(laser=name, fluence_J_cm2=fluence, onset_reference_J_cm2=round(onset, 4),
+                row = dict(laser=name, fluence_J_cm2=fluence, onset_reference_J_cm2=round(onset, 4), reference_cell_nm=cell,
                            reference_depth_um=round(ref_um, 5), reference_pe_um=round(ref["depth_phase_explosion"]
                                                                                        * 1e6, 5),
                            depth_um=round(p.depth_um, 5), discretisation_error_um=round(p.discretisation_error_um, 5),
@@ -114,7 +130,7 @@ def main():
                            settings=" ".join(args.set))
                 writer.writerow(row)
                 handle.flush()
-                print(" ".join(f"{k}={row[k]}" for k in fields[:13]), flush=True)
+                print(" ".join(f"{k}={row[k]}" for k in fields[:14]), flush=True)
 
 
 if __name__ == "__main__":

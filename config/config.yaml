@@ -52,7 +52,7 @@ variants:
     physics:
       evaporation: false
   window_pulse:              # the paper's pulse reading: the stated duration as the Eq. 12 window, not its FWHM
-    laser: {pulse_duration_definition: window}
+    laser: {pulse_duration_definition: window}   # (not run by default: add it to a dataset's or the ablation's list)
   # -- ablation study (snakemake ablation_study; docs/ablation.md): one piece of physics off --
   no_phase_explosion:        # evaporation the only removal
     physics: {phase_explosion: false}
@@ -127,7 +127,7 @@ datasets:
 # 13 min 52 s on 2 cores from empty results and numba cache). Runs with the main study's scene are shared. See
 # docs/ablation.md.
 ablation:
-  variants: [full, no_evaporation, window_pulse, no_phase_explosion, constant_properties, constant_reflectivity,
+  variants: [full, no_evaporation, no_phase_explosion, constant_properties, constant_reflectivity,
              no_dielectric_transition, no_heat_loss, divergence_surface, lattice_density,
              Tc_6000, Tc_6700, Tc_7150, Tc_7500, ideal_reflectivity, practical_reflectivity,
              paper_vapour_pressure, handbook_vapour_pressure, optics_dielectric_transition,

@@ -25,6 +25,7 @@ def cube(datasets, variants, fluences, depth, pe=None, ev=None, tau=None, runs=N
         data["run"] = (dims, np.asarray(runs, dtype=str))
     coords = {"dataset": datasets, "variant": variants, "fluence": np.asarray(fluences, dtype=float),
               "pulse_duration_ns": ("dataset", tau or [10.0] * len(datasets)),
+              "pulse_window_ns": ("dataset", tau or [10.0] * len(datasets)),  # the durations as the window
               "wavelength_nm": ("dataset", [1064.0] * len(datasets))}
     return xr.Dataset(data, coords=coords, attrs={"study": "synthetic"})
 

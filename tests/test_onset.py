@@ -6,7 +6,7 @@ import math
 import pytest
 
 from sphablate.onset import ABOVE_RANGE, BELOW_RANGE, FOUND, find_onset
-from sphablate.prediction import SPACINGS_UM, simulate_column
+from sphablate.prediction import SPACINGS_UM, check_refinement, simulate_column
 from sphablate.scene import Scene
 from sphablate.schema import InputError
 
@@ -22,7 +22,10 @@ def test_ablation_threshold_bracket_holds_at_its_ends_and_settles():
     low, high = onset.bracket_J_cm2
     assert high / low <= 1.02 and onset.fluence_J_cm2 == pytest.approx(math.sqrt(low * high))
     assert onset.spacings_um == list(SPACINGS_UM[:len(onset.onsets_J_cm2)]) and len(onset.onsets_J_cm2) >= 3
-    assert onset.discretisation_error_J_cm2 == pytest.approx(abs(onset.onsets_J_cm2[-1] - onset.onsets_J_cm2[-2]))
+    check = check_refinement(onset.spacings_um, onset.onsets_J_cm2, SCENE.numerics.depth_tolerance,
+                             0.02 * max(onset.onsets_J_cm2))
+    assert onset.discretisation_error_J_cm2 == pytest.approx(check.error)
+    assert onset.discretisation_error_J_cm2 >= abs(onset.onsets_J_cm2[-1] - onset.onsets_J_cm2[-2])
     for fluence, deep_enough in ((low, False), (high, True)):
         run = simulate_column(SCENE.with_updates({"laser.fluence_J_cm2": fluence}), onset.spacing_um)
         assert (float(run["ablation_depth"]) * 1e6 >= 0.02) == deep_enough, fluence

@@ -66,7 +66,9 @@ def test_runtime_from_particles_time_and_threads():
 
 @pytest.mark.parametrize("config", ["config/config.yaml", "config/quick.yaml"])
 def test_every_run_of_the_studies_fits_a_small_node(config):
-    """The requests stay modest: every run of both studies fits a 4 GB, 1-hour slot."""
+    """The requests stay modest: every run of both studies fits a 4 GB, 3-hour slot (upper estimates: the
+    predictions of the experiments' pulses, each duration its FWHM and so a 2.235x longer window, estimate up to
+    2.3 h for the refinement of the 35 ns column to 0.00625 um)."""
     from sphablate.study import make_plan
     from sphablate.study.config import load_config
 
@@ -74,4 +76,4 @@ def test_every_run_of_the_studies_fits_a_small_node(config):
     for run in plan.runs.values():
         scenes = run_scenes(run)  # a prediction: its column at every spacing of the refinement
         assert all(500 <= run_mem_mb(scene) <= 4000 for scene in scenes)
-        assert 10 <= _limit_min(RUN_FIXED_SECONDS + sum(_work_seconds(scene, 2) for scene in scenes)) <= 120
+        assert 10 <= _limit_min(RUN_FIXED_SECONDS + sum(_work_seconds(scene, 2) for scene in scenes)) <= 180

@@ -233,7 +233,10 @@ def test_probe_depth_beyond_box():
 
 
 def test_snapshot_after_end_time():
+    # the end of the pulse's window: 10 ns as the window (the default), or a 10 ns FWHM's 22.35 ns window
     rejects({"output.snapshot_times_ns": [5, 12]}, "output.snapshot_times_ns", "<= the end time 10 ns")
+    rejects({"laser.pulse_duration_definition": "fwhm", "output.snapshot_times_ns": [5, 30]},
+            "output.snapshot_times_ns", "<= the end time 22.3478 ns")
     scene = Scene.from_dict({"numerics": {"end_time_ns": 20}, "output": {"snapshot_times_ns": [12]}})
     assert scene.get("output.snapshot_times_ns") == [12.0]
 
@@ -271,7 +274,13 @@ def test_lattice_shape(domain, shape):
 
 
 def test_end_time_and_intervals(defaults):
+    from sphablate.physics.pulse_duration import FWHM_PER_WINDOW
+
+    # the default 10 ns is the Eq. 12 window (the paper's reading); as a FWHM the run ends with its window,
+    # 10 ns / 0.44747
     assert math.isclose(defaults.end_time_s, 10e-9)
+    assert math.isclose(defaults.with_updates({"laser.pulse_duration_definition": "fwhm"}).end_time_s,
+                        10e-9 / FWHM_PER_WINDOW)
     assert math.isclose(defaults.history_interval_s, 10e-9 / 500)
     assert math.isclose(defaults.spacing_m, 0.2e-6)
     scene = defaults.with_updates({"numerics.end_time_ns": 30, "output.history_interval_ns": 0.5})

@@ -270,7 +270,8 @@ def _synthetic(depth_by_sample):
          "critical_temperature_K": (("sample", "dataset", "fluence"), 6700 + 0 * depth),
          "ablation_depth_quantile": (("quantile", "dataset", "fluence"), q)},
         coords={"sample": np.arange(depth.shape[0]), "design": ("sample", design), "dataset": ["d"],
-                "fluence": [1.0, 2.0], "quantile": list(uq.QUANTILES), "pulse_duration_ns": ("dataset", [10.0])})
+                "fluence": [1.0, 2.0], "quantile": list(uq.QUANTILES), "pulse_duration_ns": ("dataset", [10.0]),
+                "pulse_window_ns": ("dataset", [10.0])})
 
 
 def test_band_scores_count_points_inside_and_score_the_ensemble():

@@ -95,15 +95,17 @@ def test_paper_plan():
     assert ("colina2011_1064nm_35ns", "no_evaporation") in variants
     assert sum(v == "no_evaporation" for _, v in variants) == 1
     for run in plan.runs.values():
-        if run.variant == EVOLUTION:  # Figs 5-6: the whole box
-            assert (run.kind, run.scene["domain"]["dimension"]) == ("reading", 3)
-        elif run.variant == "paper_box":  # the paper's literal reading, as given
+        pulse = run.scene["laser"]["pulse_duration_definition"]
+        if run.variant == EVOLUTION:  # Figs 5-6: the whole box, the paper's pulse
+            assert (run.kind, run.scene["domain"]["dimension"], pulse) == ("reading", 3, "window")
+        elif run.variant == "paper_box":  # the paper's literal reading, as given: its box, rule and pulse
             domain = run.scene["domain"]
-            assert run.kind == "reading"
+            assert run.kind == "reading" and pulse == "window"
             assert (domain["dimension"], domain["size_um"], domain["spacing_um"]) == (3, [4.8, 4.8, 10.4], 0.2)
             assert run.scene["numerics"]["phase_explosion_front"] == "particle"
-        else:  # a prediction: its geometry and spacing are its own
-            assert run.kind == "prediction" and run.scene["numerics"]["phase_explosion_front"] == "held"
+        else:  # a prediction: its geometry and spacing are its own, its pulse the card's (each duration a FWHM)
+            assert run.kind == "prediction" and run.scene["numerics"]["phase_explosion_front"] == "held_conduction"
+            assert pulse == "fwhm"
     scene = plan.runs[("1064nm_35ns", "no_evaporation", "F46p500")].scene
     assert scene["physics"]["evaporation"] is False
     assert (scene["laser"]["wavelength_nm"], scene["laser"]["pulse_duration_ns"],

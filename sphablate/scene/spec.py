@@ -24,9 +24,10 @@ SPEC: dict[str, Any] = {
         "pulse_duration_ns": Param(10, "pulse duration, as pulse_duration_definition says (at most 1 ms: beyond, "
                                    "nothing is nanosecond ablation)", Number(0, 1e6, low_open=True, unit="ns")),
         "pulse_duration_definition": Param(
-            "fwhm", "what pulse_duration_ns is: fwhm (the full width at half maximum of the Eq. 12 profile, a "
-            "laser's pulse duration by convention; its window is 2.235x longer) or window (the Eq. 12 window "
-            "tau itself, peak at tau/2: the paper's reading, I_max = 2.154 F / tau)", Choice(*PULSE_DURATION_DEFINITIONS)),
+            "window", "what pulse_duration_ns is: window (the Eq. 12 window tau itself, peak at tau/2: the paper's "
+            "reading, I_max = 2.154 F / tau, its check values) or fwhm (the full width at half maximum of the "
+            "Eq. 12 profile, a laser's pulse duration by convention; the window is then 2.235x longer: what a "
+            "dataset card's prediction runs)", Choice(*PULSE_DURATION_DEFINITIONS)),
         "fluence_J_cm2": Param(7.5, "pulse fluence over the irradiated area (at most 10 kJ/cm2, 200x the paper's "
                                "largest: beyond, the depth bound overflows)", Number(0, 1e4, unit="J/cm2")),
         "temporal_profile": Param(

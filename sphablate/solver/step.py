@@ -354,8 +354,10 @@ def _surface_of_column(a, I_t, cfg, p, particles, fields, stencil, columns, n_sh
     if cfg.held_front and front[a]:
         T_pe = p.phase_explosion_fraction * p.critical_temperature
         gain = net_surface_flux(T_pe, incident, cfg, p) * cfg.area
-        if cfg.front_conduction:
+        if cfg.front_conduction:  # the surface particle and the next one to be exposed
             gain += P[index[i]]
+            if top[c] + 1 < last and particles.state[i + 1] == ACTIVE:
+                gain += P[index[i + 1]]
         if gain > 0.0:
             Ts = T_pe
         else:

@@ -92,6 +92,22 @@ def geometry_label(run: xr.Dataset) -> str:
     return f"{dimension}D box {size} um at {domain['spacing_um']:g} um{sides}"
 
 
+def card_lasers(cards) -> dict:
+    """The lasers of dataset cards as coordinates on ``dataset`` (name -> (dims, values, attrs)): wavelength, the
+    pulse duration as stated, its definition and the Eq. 12 window the cards' predictions run."""
+    return {
+        "wavelength_nm": ("dataset", [c.wavelength_nm for c in cards], {"units": "nm", "long_name": "laser wavelength"}),
+        "pulse_duration_ns": ("dataset", [c.pulse_duration_ns for c in cards], {
+            "units": "ns", "long_name": "pulse duration as the card states it (pulse_duration_definition)"}),
+        "pulse_duration_definition": ("dataset", [c.pulse_duration_definition for c in cards], {
+            "long_name": "what pulse_duration_ns is: fwhm (the Eq. 12 profile's full width at half maximum) or "
+                         "window (the Eq. 12 window, the paper's reading)"}),
+        "pulse_window_ns": ("dataset", [pulse_window_s(c.pulse_duration_ns, c.pulse_duration_definition) * 1e9
+                                        for c in cards], {
+            "units": "ns", "long_name": "Eq. 12 window of the card's pulse, the one its predictions run"}),
+    }
+
+
 def collect_depths(plan: Plan, run_files: dict[tuple, str | Path]) -> xr.Dataset:
     """Gather the runs of a study into one Dataset on (dataset, variant, fluence).
 
@@ -181,27 +197,7 @@ def depth_cube(plan: Plan, run_values: dict[tuple, dict[str, float]]) -> xr.Data
         "variant_kind": ("variant", kinds, {"long_name": "prediction (sphablate predict: converged, the prediction's "
                          "geometry) or reading (the scene run as given)"}),
         "fluence": ("fluence", np.asarray(fluences, dtype=float), {"units": "J/cm2", "long_name": "laser fluence"}),
-        "wavelength_nm": (
-            "dataset",
-            [c.wavelength_nm for c in cards],
-            {"units": "nm", "long_name": "laser wavelength"},
-        ),
-        "pulse_duration_ns": (
-            "dataset",
-            [c.pulse_duration_ns for c in cards],
-            {"units": "ns", "long_name": "pulse duration as the card states it (pulse_duration_definition)"},
-        ),
-        "pulse_duration_definition": (
-            "dataset",
-            [c.pulse_duration_definition for c in cards],
-            {"long_name": "what pulse_duration_ns is: fwhm (the Eq. 12 profile's full width at half maximum) or "
-                          "window (the Eq. 12 window, the paper's reading)"},
-        ),
-        "pulse_window_ns": (
-            "dataset",
-            [pulse_window_s(c.pulse_duration_ns, c.pulse_duration_definition) * 1e9 for c in cards],
-            {"units": "ns", "long_name": "Eq. 12 window of the card's pulse, the one its predictions run"},
-        ),
+        **card_lasers(cards),
         "title": ("dataset", [c.title for c in cards], {"long_name": "title of the dataset (its card)"}),
     }
     attrs = {

@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..collect import card_lasers
 from ..plan import simulated_fluence
 from .inputs import resolved_value
 from .jobs import RUN_OUTPUTS
@@ -166,10 +167,7 @@ def collect_uncertainty(plan: UncertaintyPlan, parts: dict, predictions: dict | 
         "fluence_band": ("fluence_band", names, {"long_name": "contiguous part of each dataset's fluence grid"}),
         "condition": ("dataset", [plan.dataset_condition(d).name for d in datasets],
                       {"long_name": "simulated condition (datasets of one laser share their runs)"}),
-        "pulse_duration_ns": ("dataset", [plan.cards[d].pulse_duration_ns for d in datasets],
-                              {"units": "ns", "long_name": "pulse duration"}),
-        "wavelength_nm": ("dataset", [plan.cards[d].wavelength_nm for d in datasets],
-                          {"units": "nm", "long_name": "laser wavelength"}),
+        **card_lasers([plan.cards[d] for d in datasets]),
     }
     s = plan.section
     attrs = {
@@ -246,7 +244,7 @@ def claims_across_band(unc, settings: dict | None = None) -> dict:
         {name: (("dataset", "variant", "fluence"), unc[name].values[picked].transpose(1, 0, 2))
          for name in ("ablation_depth", "depth_phase_explosion", "depth_evaporation")},
         coords={"dataset": unc["dataset"].values, "variant": variants, "fluence": unc["fluence"].values,
-                "pulse_duration_ns": ("dataset", unc["pulse_duration_ns"].values)})
+                "pulse_window_ns": ("dataset", unc["pulse_window_ns"].values)})
     c8 = {**C8_DEFAULTS, **((settings or {}).get("C8") or {})}
     others = {k: v for k, v in (settings or {}).items() if k != "C8"}
     out: dict = {}
