@@ -7,11 +7,13 @@ log F to 2 %); the net is
 then ten peak fluences: three with evaporation only (0.4, 0.7, 0.9 F_pe), four in the first 30 % above the onset
 (1.02, 1.1, 1.2, 1.3 F_pe) and three up to the top of the laser's range (or 3 F_pe where the onset lies above it).
 At each, the prediction (:func:`sphablate.prediction.predict`, the scene's defaults) and the reference at ``--cell-nm``
-cells (half of it for a crater shallower than 0.4 um), and whether the prediction is within max(3 %, its discretisation error, 2 nm) of the reference.
+cells (half of it for a crater shallower than 0.4 um), and whether the prediction is within max(3 %, its
+discretisation error, 2 nm) of the reference.
 
 Usage::
 
     python benchmarks/bench_model_form.py [--lasers 515/10 1064/0.5 ...] [--set KEY=VALUE ...] [--out net.csv]
+    python benchmarks/bench_model_form.py --out net.csv --table     # the rows as docs/solver.md's table
 
 Rows are appended to ``--out`` as they finish (a CSV pandas reads); the table of docs/solver.md is its summary.
 Run it on an otherwise idle machine and state the machine with the figures. Not a test
@@ -73,6 +75,21 @@ def net_fluences(onset, top):
     return [round(f * onset, 4) for f in BELOW + ABOVE] + [round(f, 4) for f in upper]
 
 
+def markdown(path):
+    """The net's rows (a CSV this script wrote) as the markdown table of docs/solver.md."""
+    import pandas as pd
+
+    rows = pd.read_csv(path)
+    lines = ["| laser | F (J/cm2) | F / F_pe | reference (um) | its phase explosion (um) | prediction (um) | "
+             "error (um) | converged at (um) | difference | within |", "| --- " * 10 + "|"]
+    for r in rows.itertuples():
+        lines.append(f"| {r.laser} | {r.fluence_J_cm2:g} | {r.fluence_J_cm2 / r.onset_reference_J_cm2:.2f} | "
+                     f"{r.reference_depth_um:.4f} | {r.reference_pe_um:.4f} | {r.depth_um:.4f} | "
+                     f"{r.discretisation_error_um:.4f} | {r.spacing_um:g}{'' if r.converged else ' (not converged)'} | "
+                     f"{r.difference:+.1%} | {'yes' if r.within else 'NO'} |")
+    return "\n".join(lines)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--lasers", nargs="+", default=list(LASERS), choices=list(LASERS))
@@ -82,12 +99,17 @@ def main():
     parser.add_argument("--cell-nm", type=float, default=8.0,
                         help="the reference's cell size [nm] (halved for a crater shallower than 0.4 um)")
     parser.add_argument("--out", default="model_form_net.csv")
+    parser.add_argument("--table", action="store_true", help="print the rows of --out as a markdown table and stop")
     args = parser.parse_args()
+    if args.table:
+        print(markdown(args.out))
+        return
     overrides = {}
     for item in args.set:
         key, _, value = item.partition("=")
         overrides[key] = float(value) if value.replace(".", "", 1).replace("e-", "", 1).isdigit() else value
-    fields = ["laser", "fluence_J_cm2", "onset_reference_J_cm2", "reference_cell_nm", "reference_depth_um", "reference_pe_um",
+    fields = ["laser", "fluence_J_cm2", "onset_reference_J_cm2", "reference_cell_nm", "reference_depth_um",
+              "reference_pe_um",
               "depth_um", "discretisation_error_um", "converged", "spacing_um", "depths_um", "difference",
               "within", "predict_wall_s", "reference_wall_s", "settings"]
     new = not os.path.exists(args.out)
@@ -119,14 +141,16 @@ def main():
                 ref_um = ref["depth"] * 1e6
                 gap = p.depth_um - ref_um
                 allowed = max(RELATIVE * ref_um, p.discretisation_error_um, ABSOLUTE_TOLERANCE_UM)
-                row = dict(laser=name, fluence_J_cm2=fluence, onset_reference_J_cm2=round(onset, 4), reference_cell_nm=cell,
+                row = dict(laser=name, fluence_J_cm2=fluence, onset_reference_J_cm2=round(onset, 4),
+                           reference_cell_nm=cell,
                            reference_depth_um=round(ref_um, 5), reference_pe_um=round(ref["depth_phase_explosion"]
                                                                                        * 1e6, 5),
                            depth_um=round(p.depth_um, 5), discretisation_error_um=round(p.discretisation_error_um, 5),
                            converged=p.converged, spacing_um=p.spacing_um,
                            depths_um=" ".join(f"{d:.4f}" for d in p.depths_um),
                            difference=round(gap / ref_um, 5) if ref_um > 0 else math.nan,
-                           within=abs(gap) <= allowed, predict_wall_s=round(wall, 1), reference_wall_s=round(ref_wall, 1),
+                           within=abs(gap) <= allowed, predict_wall_s=round(wall, 1),
+                           reference_wall_s=round(ref_wall, 1),
                            settings=" ".join(args.set))
                 writer.writerow(row)
                 handle.flush()

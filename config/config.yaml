@@ -25,9 +25,9 @@ scene:
 
 # Every variant below is a prediction (sphablate predict, docs/solver.md "The prediction"): the
 # crater-centre depth for the card's beam -- a 1D column without side walls for a flat spot --
-# in a column deep enough for its sink to be irrelevant, refined from 0.2 um until the finest two
-# depths agree within 2 % (numerics.depth_tolerance) and the differences shrink; its
-# discretisation error is the last difference. Readings are scenes run as given: the paper's
+# in a column deep enough for its sink to be irrelevant, refined from 0.2 um until the finest three
+# depths establish an order of convergence and bound the error within 2 % (numerics.depth_tolerance);
+# its discretisation error is that bound (the grid convergence index), its pulse the card's. Readings are scenes run as given: the paper's
 # literal box, its own curve on Figs 7-10 and its own rows in metrics.csv.
 readings:
   paper_box:                 # the paper's 4.8 x 4.8 x 10.4 um box at 0.2 um with 300 K sides and bottom, its rule

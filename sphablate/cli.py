@@ -514,9 +514,9 @@ def build_parser() -> argparse.ArgumentParser:
         description="The prediction for the scene's laser, material and physics: the crater-centre depth "
                     "(a flat spot: a 1D column, no cold side wall; a gaussian or top_hat spot: the crater "
                     "model), in a column deep enough for its bottom sink to be irrelevant, refined from 0.2 um "
-                    "until the finest two depths agree within numerics.depth_tolerance and the differences "
-                    "shrink. The scene's domain is replaced; what was chosen and why goes to stderr, the "
-                    "result to stdout.",
+                    "until its finest three depths establish an order of convergence and bound the error within "
+                    "numerics.depth_tolerance (the grid convergence index). The scene's domain is replaced; "
+                    "what was chosen and why goes to stderr, the result to stdout.",
         epilog="examples:\n"
                "  sphablate predict scene.yaml\n"
                "  sphablate predict scene.yaml --set laser.fluence_J_cm2=20 --set laser.wavelength_nm=1064 "

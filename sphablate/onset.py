@@ -58,8 +58,9 @@ class Onset:
     """The model's onset of one scene (fluences are peak fluences in J/cm2, lengths in um).
 
     ``fluence_J_cm2`` is the finest spacing's onset (NaN unless ``status`` is :data:`FOUND`), ``bracket_J_cm2`` its
-    final bracket (highest fluence without, lowest with), ``discretisation_error_J_cm2`` the bound of
-    :func:`sphablate.prediction.check_refinement` on the finest onsets (the last difference with two, NaN with one), ``spacings_um`` and ``onsets_J_cm2`` the refinement,
+    final bracket (highest fluence without, lowest with), ``discretisation_error_J_cm2`` the error of
+    :func:`sphablate.prediction.check_refinement` on the finest onsets (the last difference with two, NaN with one),
+    ``spacings_um`` and ``onsets_J_cm2`` the refinement,
     ``n_runs`` the runs it took and ``reasons`` its decisions in words.
     """
 

@@ -40,8 +40,8 @@ import numpy as np
 
 from sphablate.errors import SphablateWarning
 
-__all__ = ["MAX_ORDER", "MIN_ORDER", "Prediction", "RefinementCheck", "SPACINGS_UM", "check_refinement", "column_depth_um",
-           "predict", "prediction_scene", "run_study_scene", "simulate_column"]
+__all__ = ["MAX_ORDER", "MIN_ORDER", "Prediction", "RefinementCheck", "SPACINGS_UM", "check_refinement",
+           "column_depth_um", "predict", "prediction_scene", "run_study_scene", "simulate_column"]
 
 #: spacings [um] of the refinement, coarsest first (each halves the last; 0.4 um sinks divide by each)
 SPACINGS_UM = (0.2, 0.1, 0.05, 0.025, 0.0125, 0.00625)
@@ -201,8 +201,8 @@ def check_refinement(spacings: list, values: list, tolerance: float,
         return RefinementCheck(False, error, c.order, c.status, why)
     if spread < absolute or (c.status == "oscillatory" and spread <= allowed):
         return RefinementCheck(True, spread, math.nan, c.status,
-                               f"{c.status}: the finest three within {spread:.3g} (allowed {allowed:.3g}), their spread "
-                               "the error (an estimate: an oscillation has no order to bound it by)")
+                               f"{c.status}: the finest three within {spread:.3g} (allowed {allowed:.3g}), their "
+                               "spread the error (an estimate: an oscillation has no order to bound it by)")
     return RefinementCheck(False, spread, math.nan, c.status,
                            f"{c.status}: no observed order, the finest three spread over {spread:.3g}")
 
@@ -281,8 +281,8 @@ def simulate_column(scene, spacing_um: float, progress=None):
 
 
 def _refine(scene, geometry, depth, spacings_um, tolerance, progress, say, reasons):
-    """Run the scene at each spacing until :func:`check_refinement` passes: (spacings, depths [um], the finest run's Dataset, whether
-    a column's removal front reached its sink)."""
+    """Run the scene at each spacing until :func:`check_refinement` passes: (spacings, depths [um], the finest run's
+    Dataset, whether a column's removal front reached its sink)."""
     done, depths, ds = [], [], None
     for dx in spacings_um:
         run_scene = prediction_scene(scene, dx, depth, geometry)

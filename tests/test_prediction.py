@@ -167,6 +167,23 @@ def test_prediction_agrees_with_the_continuum_reference(wavelength, pulse, fluen
     assert np.isfinite(p.discretisation_error_um)
 
 
+#: a subset of the model-form net (benchmarks/bench_model_form.py, docs/solver.md "The model-form net"): (wavelength,
+#: FWHM [ns], peak fluence [J/cm2], reference cell [nm]) just above each laser's onset, where the physics changes regime
+NET_SUBSET = [(1064, 0.5, 8.786, 4)]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("wavelength,pulse,fluence,cell_nm", NET_SUBSET)
+def test_the_prediction_holds_just_above_the_onset(wavelength, pulse, fluence, cell_nm):
+    """Within max(3 %, its discretisation error, 2 nm) of the continuum reference, the experiment's pulse (FWHM)."""
+    scene = _laser(wavelength, pulse, fluence).with_updates({"laser.pulse_duration_definition": "fwhm"})
+    p = predict(scene)
+    reference = solve_ablation(prediction_scene(scene, 0.2), cell_m=cell_nm * 1e-9)
+    assert reference["depth_phase_explosion"] > 0  # above the reference's onset
+    gap = abs(p.depth_um - reference["depth"] * 1e6)
+    assert gap <= max(0.03 * reference["depth"] * 1e6, p.discretisation_error_um, 2e-3), (p.depths_um, p.reasons)
+
+
 def test_the_study_runner_is_predict_simulate_and_the_fixed_spacing_column():
     """run_study_scene: a prediction is predict's Dataset, a reading the scene as given, a prediction at a given
     spacing the prediction's column at it (the uncertainty band's samples)."""

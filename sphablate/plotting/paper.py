@@ -365,7 +365,8 @@ def depth_figure(depths: xr.Dataset, datasets: list[str], title: str = "", figur
             lines += notes
         study = depths.attrs.get("study", "")
         text = (f"Study {study}. The prediction is the crater-centre depth of a flat spot: a 1D column with no cold "
-                "side wall, refined until the finest two spacings agree within 2 %; its error bar is their difference. "
+                "side wall, refined until its finest three spacings bound the error within 2 %; its error bar is that "
+                "bound (the grid convergence index). "
                 "The band's samples are the same columns at the same spacings.")
         fig.text(0.01, -0.02, "\n".join([*lines, text, *sorted(footer)]), fontsize=7.5, color="0.3", ha="left",
                  va="top", wrap=True)

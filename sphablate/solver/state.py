@@ -88,7 +88,8 @@ Columns = _bundle("Columns", "The surface of each irradiated column and its per-
     "plume_temperature": "(n_cols,) temperature of the vapour [K] (0 while there is none)",
     "plume_droplets": "(n_cols,) mass ejected by phase explosion above the column per area [kg/m^2]",
     "plume_heat": "(n_cols,) laser energy the vapour absorbed in the step per area [J/m^2]",
-    "front": "(n_cols,) 1 while the column's phase-explosion front runs (phase_explosion_front: held, held_conduction) [int64]",
+    "front": "(n_cols,) 1 while the column's phase-explosion front runs (phase_explosion_front: held, "
+             "held_conduction) [int64]",
 })
 
 ColumnPartials = _bundle(

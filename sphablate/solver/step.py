@@ -76,8 +76,8 @@ STEP_CONFIG_GROUPS = {
     # area [m^(d-1)], the surface-detection threshold of Eq. 13, the 300 K density [kg/m3], the particle mass [kg]
     "geometry": ("nx", "ny", "nz", "dimension", "boundary_layers", "spacing", "measure", "area",
                  "divergence_threshold", "rho0", "m0"),
-    # wavelength [m], solid reflectivity [1], peak fluence F0 [J/m2], the Eq. 12 window tau [s], pulses N and their period
-    # 1/f [s], the droplets' mass absorption [m2/kg] (plume shielding; 0 without), the share of the light the
+    # wavelength [m], solid reflectivity [1], peak fluence F0 [J/m2], the Eq. 12 window tau [s], pulses N and their
+    # period 1/f [s], the droplets' mass absorption [m2/kg] (plume shielding; 0 without), the share of the light the
     # roughness reflects twice [1]
     "laser": ("wavelength", "solid_reflectivity", "fluence", "duration", "pulses", "period", "droplet_absorption",
               "double_reflection_fraction"),
@@ -114,7 +114,8 @@ def step_config(scene, lattice, droplet_absorption, serial=True):
         beer_lambert=num.laser_absorption == "beer_lambert", mirror_surface=num.free_surface == "mirror",
         extrapolated_surface=num.surface_temperature == "extrapolated", plume_shielding=phy.plume_shielding,
         held_front=num.phase_explosion_front in ("held", "held_conduction"),
-        front_conduction=num.phase_explosion_front == "held_conduction", implicit_dark=num.dark_time_stepping == "implicit",
+        front_conduction=num.phase_explosion_front == "held_conduction",
+        implicit_dark=num.dark_time_stepping == "implicit",
         serial=serial)
     limits = dict(max_dt=num.max_time_step_s, max_dT=num.max_temperature_change_K,
                   max_mass_fraction=num.max_mass_loss_fraction,

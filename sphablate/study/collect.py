@@ -96,7 +96,8 @@ def card_lasers(cards) -> dict:
     """The lasers of dataset cards as coordinates on ``dataset`` (name -> (dims, values, attrs)): wavelength, the
     pulse duration as stated, its definition and the Eq. 12 window the cards' predictions run."""
     return {
-        "wavelength_nm": ("dataset", [c.wavelength_nm for c in cards], {"units": "nm", "long_name": "laser wavelength"}),
+        "wavelength_nm": ("dataset", [c.wavelength_nm for c in cards],
+                          {"units": "nm", "long_name": "laser wavelength"}),
         "pulse_duration_ns": ("dataset", [c.pulse_duration_ns for c in cards], {
             "units": "ns", "long_name": "pulse duration as the card states it (pulse_duration_definition)"}),
         "pulse_duration_definition": ("dataset", [c.pulse_duration_definition for c in cards], {

@@ -78,12 +78,12 @@ def onset_dataset(config: dict, card, progress=None, log=None) -> xr.Dataset:
                                 "without the onset"),
         "onset_model_high": _var((), onset.bracket_J_cm2[1], fluence, "lowest peak fluence of the final bracket with "
                                  "the onset"),
-        "onset_discretisation_error": _var((), onset.discretisation_error_J_cm2, fluence, "difference of the model "
-                                           "onsets at the finest two spacings"),
+        "onset_discretisation_error": _var((), onset.discretisation_error_J_cm2, fluence, "discretisation error of "
+                                           "the model onset: grid convergence index of its finest three spacings"),
         "onset_spacing": _var((), onset.spacing_um * 1e-6, "m", "particle spacing of the model onset (the finest "
                               "of the refinement)"),
         "onset_converged": _var((), np.int8(onset.converged), "1", "1: the onsets of the finest three spacings "
-                                "settled (sphablate.prediction.settled)"),
+                                "passed sphablate.prediction.check_refinement"),
         "measured_onset": _var((), centre, fluence, f"measured {card.quantity} (a stated value, or a bracket's "
                                "geometric centre)"),
         "measured_onset_low": _var((), low, fluence, "measured onset minus its stated uncertainty, or the bracket's "

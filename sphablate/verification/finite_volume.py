@@ -121,7 +121,7 @@ def _thomas(lower, diag, upper, rhs, x, lo, hi):
 @njit(cache=True)
 def _march(h, widths, p, rho0, t_end, fluence, duration, pulses, period, wavelength, solid_R, fresnel,
            double_fraction, heat_loss, beer_lambert, lattice_density, evaporation, phase_explosion, dt_max, dT_max,
-           cell_m, sample_dt, samples, audit, state):
+           cell_m, k_factor, sample_dt, samples, audit, state):
     """Step (1) from t = 0 to t_end [s]; h [J/kg] and widths [m] are updated in place (cells above state[0] removed).
 
     samples[j] = (t, T_s, depth) every sample_dt; audit (see AUDIT) and state = (first cell, peak T_s, depth
@@ -175,11 +175,12 @@ def _march(h, widths, p, rho0, t_end, fluence, duration, pulses, period, wavelen
                 k[i] = _k_eff(Tk[i], p, lattice_density, rho0)
             for i in range(first + 1, last + 1):
                 d = 0.5 * (widths[i - 1] + widths[i])
-                G[i] = _face_conductivity(Tk[i - 1], Tk[i], k[i - 1], k[i], p, lattice_density, rho0) / d
+                G[i] = k_factor * _face_conductivity(Tk[i - 1], Tk[i], k[i - 1], k[i], p, lattice_density, rho0) / d
             # the cell below the active range is at 300 K (the column's bottom: the sink half a cell below)
-            G[last + 1] = k[last] / (0.5 * widths[last]) if last == n - 1 else \
-                _face_conductivity(Tk[last], T0, k[last], _k_eff(T0, p, lattice_density, rho0), p, lattice_density,
-                                   rho0) / (0.5 * (widths[last] + widths[last + 1]))
+            G[last + 1] = k_factor * (k[last] / (0.5 * widths[last]) if last == n - 1 else
+                                      _face_conductivity(Tk[last], T0, k[last], _k_eff(T0, p, lattice_density, rho0),
+                                                         p, lattice_density, rho0)
+                                      / (0.5 * (widths[last] + widths[last + 1])))
             Ts = _surface_temperature(Tk, widths, first)
             q, mdot, loss = _surface_fluxes(Ts, incident, wavelength, solid_R, fresnel, double_fraction, p,
                                             evaporation, heat_loss)
@@ -276,7 +277,7 @@ def _inputs(scene):
 
 def solve_ablation(scene, cell_m: float = 1e-9, uniform_m: float | None = None, deposition: str = "surface",
                    removal: bool = True, widths=None, dt_max_s: float | None = None,
-                   max_temperature_change_K: float = 20.0, samples: int = 501):
+                   max_temperature_change_K: float = 20.0, samples: int = 501, conductivity_factor: float = 1.0):
     """Solve (1) for the laser, material and physics of a scene, with removal (its switches) or without.
 
     Parameters
@@ -302,6 +303,10 @@ def solve_ablation(scene, cell_m: float = 1e-9, uniform_m: float | None = None, 
         The step aims at this largest temperature change per step.
     samples : int
         History samples over the run.
+    conductivity_factor : float
+        k_eff multiplied by this: the continuum problem an SPH lattice of second moment M2 converges to (its
+        Laplacian is M2 times the exact one; ``laplacian_moment`` of a run), so that the floor M2 leaves can be
+        measured.
 
     Returns
     -------
@@ -334,7 +339,7 @@ def solve_ablation(scene, cell_m: float = 1e-9, uniform_m: float | None = None, 
            deposition == "beer_lambert", phy.density_in_conduction == "lattice",
            removal and phy.evaporation, removal and phy.phase_explosion,
            dt_max_s if dt_max_s is not None else end / 4000, max_temperature_change_K, cell_m,
-           end / (samples - 1), table, audit, state)
+           conductivity_factor, end / (samples - 1), table, audit, state)
     first = int(state[0])
     result = dict(zip(AUDIT, audit.tolist()))
     result["energy_balance_error"] = (result["absorbed"] - result["surface_loss"] - result["evaporation_latent"]

@@ -190,7 +190,8 @@ def collect_uncertainty(plan: UncertaintyPlan, parts: dict, predictions: dict | 
 
 def _discretisation_errors(plan: UncertaintyPlan, predictions: dict, datasets: list, fluences: list) -> dict:
     """``discretisation_error_nominal`` (and ``_reference``) [um] on (dataset, fluence): the discretisation
-    error of each nominal prediction (the grid convergence index of its finest three spacings), read from its file (run key -> Dataset or path)."""
+    error of each nominal prediction (the grid convergence index of its finest three spacings), read from its file
+    (run key -> Dataset or path)."""
     import xarray as xr
 
     out = {}
