@@ -51,3 +51,15 @@ def test_no_removal_switches_both_mechanisms_off():
     r = solve_ablation(_column(515, 10, 7.5, 4.0), cell_m=32e-9, removal=False)
     assert r["depth"] == 0.0 and r["evaporation_latent"] == 0.0 and r["ejected"] == 0.0
     assert abs(r["energy_balance_error"]) < 1e-10 * r["absorbed"]
+
+
+def test_the_conductivity_factor_solves_the_problem_an_sph_lattice_converges_to():
+    """k M2 (M2 < 1: the 1D column's lattice at h/dx = 1.5) keeps an evaporating surface hotter, so it removes more;
+    the factor 1 is the reference itself, bitwise; the energy still balances."""
+    scene = _column(515, 10, 7.5, 6.0)
+    plain = solve_ablation(scene, cell_m=16e-9)
+    assert solve_ablation(scene, cell_m=16e-9, conductivity_factor=1.0)["depth"] == plain["depth"]
+    low = solve_ablation(scene, cell_m=16e-9, conductivity_factor=0.98765)
+    assert plain["depth"] < low["depth"] < 1.05 * plain["depth"]
+    assert low["peak_surface_temperature"] > plain["peak_surface_temperature"]
+    assert abs(low["energy_balance_error"]) < 1e-10 * low["absorbed"]
