@@ -5,7 +5,7 @@ continuum reference's own phase-explosion onset F_pe is
 found first (:func:`sphablate.verification.finite_volume.solve_ablation` at twice the cell size, a bisection in
 log F to 2 %); the net is
 then ten peak fluences: three with evaporation only (0.4, 0.7, 0.9 F_pe), four in the first 30 % above the onset
-(1.02, 1.1, 1.2, 1.3 F_pe) and three up to the top of the laser's range (or 3 F_pe where the onset lies above it).
+(1.02, 1.1, 1.2, 1.3 F_pe) and three up to the top of the laser's range or ``--upper`` F_pe (3), the higher.
 At each, the prediction (:func:`sphablate.prediction.predict`, the scene's defaults) and the reference at ``--cell-nm``
 cells (half of it for a crater shallower than 0.4 um), and whether the prediction is within max(3 %, its
 discretisation error, 2 nm) of the reference.
@@ -67,9 +67,9 @@ def reference_onset(scene, cell_nm, top, resolution=0.02, most=400.0):
     return math.sqrt(low * high)
 
 
-def net_fluences(onset, top):
-    """The ten fluences of one laser [J/cm2]."""
-    last = max(top, 3 * onset)
+def net_fluences(onset, top, upper=3.0):
+    """The ten fluences of one laser [J/cm2]: the last at the top of its range or ``upper`` times the onset."""
+    last = max(top, upper * onset)
     first = ABOVE[-1] * onset
     upper = [first * (last / first) ** (k / 3) for k in (1, 2, 3)]
     return [round(f * onset, 4) for f in BELOW + ABOVE] + [round(f, 4) for f in upper]
@@ -99,6 +99,8 @@ def main():
     parser.add_argument("--cell-nm", type=float, default=8.0,
                         help="the reference's cell size [nm] (halved for a crater shallower than 0.4 um)")
     parser.add_argument("--out", default="model_form_net.csv")
+    parser.add_argument("--upper", type=float, default=3.0,
+                        help="the last fluence: the top of the laser's range or this many onsets, the higher")
     parser.add_argument("--table", action="store_true", help="print the rows of --out as a markdown table and stop")
     args = parser.parse_args()
     if args.table:
@@ -127,7 +129,7 @@ def main():
             start = time.perf_counter()
             onset = reference_onset(scene, 2 * args.cell_nm, top)  # the bracket's ends only: coarser cells
             print(f"{name}: reference onset {onset:.4g} J/cm2 ({time.perf_counter() - start:.0f} s)", flush=True)
-            for fluence in net_fluences(onset, top):
+            for fluence in net_fluences(onset, top, args.upper):
                 start = time.perf_counter()
                 cell = args.cell_nm
                 ref = reference(scene, fluence, cell)
