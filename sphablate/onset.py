@@ -6,8 +6,8 @@ a flat spot or where the crater's axis column holds) by a **geometric bisection*
 [highest fluence without, lowest fluence with] is halved in log F until ``high / low <= 1 + relative_resolution``
 (1 % by default), and the onset at that spacing is the bracket's geometric centre. The bisection is repeated at each
 spacing of :data:`~sphablate.prediction.SPACINGS_UM`, each starting from the previous bracket widened by
-:data:`WIDEN` (and widened again, by factors of two within the search range, until it brackets), until the onsets of
-the onsets pass the prediction's own check (:func:`sphablate.prediction.check_refinement`: an observed order of at
+:data:`WIDEN` (and widened again, by factors of two within the search range, until it brackets), until the onsets
+pass the prediction's own check (:func:`sphablate.prediction.check_refinement`: an observed order of at
 least 0.5 over the finest three and a grid-convergence bound within ``numerics.depth_tolerance`` of the finest onset,
 or the finest three within the bisection's resolution). The onset's discretisation error is that bound, its
 resolution the final bracket.
