@@ -6,6 +6,13 @@
 study: quick
 fluence_points: 3
 
+# The predictions converge to 5 % instead of 2 % (numerics.depth_tolerance): the check's bound stops one spacing
+# earlier where a sequence is not yet asymptotic (1064 nm / 35 ns / 17.4 J/cm2 went to 0.0125 um at 2 %, and its
+# uncertainty job, 65 columns at that spacing, took 28 min of a CI run; at 5 % it stops at 0.025 um).
+scene:
+  numerics:
+    depth_tolerance: 0.05
+
 # Ablation study at the quick resolution (CI): 1D columns, 3 fluences, the two 1064 nm lasers.
 ablation:
   datasets: [lutey2013_1064nm_0p5ns, colina2011_1064nm_35ns]
