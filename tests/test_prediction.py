@@ -169,7 +169,7 @@ def test_prediction_agrees_with_the_continuum_reference(wavelength, pulse, fluen
 
 #: a subset of the model-form net (benchmarks/bench_model_form.py, docs/solver.md "The model-form net"): (wavelength,
 #: FWHM [ns], peak fluence [J/cm2], reference cell [nm]) just above each laser's onset, where the physics changes regime
-NET_SUBSET = [(1064, 0.5, 8.786, 4)]
+NET_SUBSET = [(1064, 0.5, 8.786, 4), (532, 10, 46.1834, 8)]
 
 
 @pytest.mark.slow
