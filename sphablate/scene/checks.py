@@ -119,7 +119,8 @@ def _check_material(data: dict) -> list[str]:
 def pulse_window_ns(laser: dict) -> float:
     """The Eq. 12 window tau [ns] of a scene's ``laser`` section (:func:`sphablate.physics.pulse_duration.
     pulse_window_s`: the stated duration, or the stated FWHM / 0.44747)."""
-    return pulse_window_s(laser["pulse_duration_ns"], laser.get("pulse_duration_definition", "window")) * 1e9
+    definition = laser.get("pulse_duration_definition", SPEC["laser"]["pulse_duration_definition"].default)
+    return pulse_window_s(laser["pulse_duration_ns"], definition) * 1e9
 
 
 def end_time_ns(data: dict) -> float:

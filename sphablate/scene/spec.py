@@ -136,9 +136,9 @@ SPEC: dict[str, Any] = {
             "held_conduction (0.91 T_c, the removal front's temperature, while the surface particle and the next "
             "one still gain heat, the conduction into the target included: the continuum's front, its end too; "
             "then the particle's again until the next ejection), held (0.91 T_c while the net flux at 0.91 T_c is "
-            "positive, conduction left out: ends late, 6-9 % deep at 10 ns just above the onset), or particle (the surface particle's, so each "
-            "ejection exposes the mean of a colder particle that reflects like the solid: the paper's literal "
-            "rule; identical to both where nothing is ejected)",
+            "positive, conduction left out: ends late, 6-9 % deep at 10 ns just above the onset), or particle "
+            "(the surface particle's, so each ejection exposes the mean of a colder particle that reflects like "
+            "the solid: the paper's literal rule; identical to both where nothing is ejected)",
             Choice("particle", "held", "held_conduction")),
         "free_surface": Param(
             "open", "the kernel support at the free surface: open (truncated: the paper) or mirror (each missing "
