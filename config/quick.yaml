@@ -6,12 +6,14 @@
 study: quick
 fluence_points: 3
 
-# The predictions converge to 5 % instead of 2 % (numerics.depth_tolerance): the check's bound stops one spacing
-# earlier where a sequence is not yet asymptotic (1064 nm / 35 ns / 17.4 J/cm2 went to 0.0125 um at 2 %, and its
-# uncertainty job, 65 columns at that spacing, took 28 min of a CI run; at 5 % it stops at 0.025 um).
+# The predictions converge to 5 % instead of 2 % (numerics.depth_tolerance) and refine to 0.025 um at the finest
+# (numerics.finest_spacing_um), converged or not: at 2 % 1064 nm / 35 ns / 17.4 J/cm2 went to 0.0125 um and its
+# uncertainty job, 65 columns at that spacing, took 28 min of a CI run; the quick ablation's divergence_surface at
+# 35 ns / 27.75 J/cm2, whose sequence has order 0.3, went on to 0.00625 um (a 78 ns window in a 34 um column).
 scene:
   numerics:
     depth_tolerance: 0.05
+    finest_spacing_um: 0.025
 
 # Ablation study at the quick resolution (CI): 1D columns, 3 fluences, the two 1064 nm lasers.
 ablation:

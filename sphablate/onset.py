@@ -123,10 +123,10 @@ def find_onset(scene, quantity: str, detection_depth_um: float | None = None,
         a detection depth that does not belong to it, a search range or resolution out of bounds.
     """
     # the prediction (and numpy) only when an onset is sought: the command line reads QUANTITIES at start-up
-    from sphablate.prediction import SPACINGS_UM, _geometry, check_refinement, simulate_column
+    from sphablate.prediction import SPACINGS_UM, _geometry, check_refinement, refinement_spacings, simulate_column
 
     say = log or (lambda text: None)
-    spacings_um = SPACINGS_UM if spacings_um is None else spacings_um
+    spacings_um = refinement_spacings(scene, SPACINGS_UM if spacings_um is None else spacings_um)
     shows, what = _criterion(quantity, detection_depth_um)
     low, high = (float(f) for f in search_range)
     if not 0 < low < high:

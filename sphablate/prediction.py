@@ -39,12 +39,15 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from sphablate.errors import SphablateWarning
+from sphablate.scene.spec import PREDICTION_SPACINGS_UM
 
 __all__ = ["MAX_ORDER", "MIN_ORDER", "Prediction", "RefinementCheck", "SPACINGS_UM", "check_refinement",
-           "column_depth_um", "predict", "prediction_scene", "run_study_scene", "simulate_column"]
+           "column_depth_um", "predict", "prediction_scene", "refinement_spacings", "run_study_scene",
+           "simulate_column"]
 
-#: spacings [um] of the refinement, coarsest first (each halves the last; 0.4 um sinks divide by each)
-SPACINGS_UM = (0.2, 0.1, 0.05, 0.025, 0.0125, 0.00625)
+#: spacings [um] of the refinement, coarsest first (each halves the last; 0.4 um sinks divide by each), down to the
+#: scene's ``numerics.finest_spacing_um`` (:func:`refinement_spacings`)
+SPACINGS_UM = PREDICTION_SPACINGS_UM
 #: thickness [um] of the 300 K sink layers at the bottom of a column, at every spacing
 SINK_UM = 0.4
 #: depth differences [um] below this count as converged whatever the relative tolerance: 2 nm, eight atomic layers of
@@ -162,6 +165,12 @@ MIN_ORDER = 0.5
 MAX_ORDER = 1.0
 
 
+def refinement_spacings(scene, spacings_um=SPACINGS_UM) -> list:
+    """The spacings [um] of ``spacings_um`` a scene's refinement runs: down to its ``numerics.finest_spacing_um``."""
+    finest = scene.numerics.finest_spacing_um
+    return [dx for dx in spacings_um if dx >= finest * (1 - 1e-9)]
+
+
 def check_refinement(spacings: list, values: list, tolerance: float,
                      absolute: float = ABSOLUTE_TOLERANCE_UM) -> RefinementCheck:
     """:class:`RefinementCheck` of ``values`` (depths [um], or onsets) at ``spacings`` (coarsest first, each half the
@@ -229,6 +238,7 @@ def predict(scene, progress=None, spacings_um=SPACINGS_UM, log=None):
         ``refinement_depth``) and the prediction's scalars (:func:`_annotate`).
     """
     say = log or (lambda text: None)
+    spacings_um = refinement_spacings(scene, spacings_um)
     geometry, why = _geometry(scene)
     reasons = [why]
     say(why)

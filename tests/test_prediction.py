@@ -125,6 +125,14 @@ def test_predict_reports_its_choices():
     assert int(p.dataset["prediction_converged"]) == 1
 
 
+def test_the_refinement_stops_at_the_finest_spacing_the_scene_allows():
+    """numerics.finest_spacing_um: 1064 nm / 0.5 ns / 10 J/cm2 needs 0.00625 um; allowed 0.05 um it stops there and
+    says it did not converge."""
+    p = predict(_laser(1064, 0.5, 10.0, numerics={"finest_spacing_um": 0.05}))
+    assert p.spacings_um == [0.2, 0.1, 0.05] and p.spacing_um == 0.05
+    assert not p.converged and "not converged at 0.05 um" in p.reasons[-1]
+
+
 def test_predict_cli_json(tmp_path, capsys):
     scene = tmp_path / "scene.yaml"
     scene.write_text("laser: {wavelength_nm: 1064, pulse_duration_ns: 0.5, fluence_J_cm2: 5.0}\n")

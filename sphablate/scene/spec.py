@@ -11,8 +11,11 @@ from typing import Any
 from sphablate.physics.pulse_duration import PULSE_DURATION_DEFINITIONS
 from sphablate.schema import Bool, Choice, Mapping, Number, NumberList, NumberOrAuto, Param, Text
 
-__all__ = ["AUTO_ERROR_COEFFICIENT", "AUTO_SPACINGS_UM", "REFERENCE_SPACING_UM", "SECTIONS", "SPEC",
-           "VALIDATED_RANGES"]
+__all__ = ["AUTO_ERROR_COEFFICIENT", "AUTO_SPACINGS_UM", "PREDICTION_SPACINGS_UM", "REFERENCE_SPACING_UM", "SECTIONS",
+           "SPEC", "VALIDATED_RANGES"]
+
+#: spacings [um] of the prediction's refinement, coarsest first (each halves the last; 0.4 um sinks divide by each)
+PREDICTION_SPACINGS_UM = (0.2, 0.1, 0.05, 0.025, 0.0125, 0.00625)
 
 SPEC: dict[str, Any] = {
     "material": Param("aluminium", "built-in material name or path to a material file", Text()),
@@ -118,6 +121,10 @@ SPEC: dict[str, Any] = {
                                         Number(0, 1, low_open=True)),
         "depth_tolerance": Param(0.02, "relative discretisation error of the depth that domain.spacing_um: auto "
                                        "aims at", Number(0, 1, low_open=True)),
+        "finest_spacing_um": Param(
+            PREDICTION_SPACINGS_UM[-1], "the finest spacing of the prediction's refinement (sphablate predict, "
+            "the study's predictions, sphablate onset): it stops there, converged or not, and says which; coarser "
+            "is cheaper and less sure", Choice(*PREDICTION_SPACINGS_UM)),
         "end_time_ns": Param(None, "simulated end time; null: the pulse duration",
                              Number(0, low_open=True, unit="ns", nullable=True)),
         "surface_detection": Param("voxel", "free-surface particle detection",

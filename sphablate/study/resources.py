@@ -72,9 +72,9 @@ def run_steps(scene) -> int:
 
 def run_scenes(run) -> list[Scene]:
     """The scenes a study run simulates (:class:`sphablate.study.plan.Run`): its scene for a reading; for a
-    prediction the column at every spacing of :data:`sphablate.prediction.SPACINGS_UM` (an upper bound: the
-    refinement stops where it converges)."""
-    from sphablate.prediction import SPACINGS_UM, column_depth_um, prediction_scene
+    prediction the column at every spacing of its refinement down to ``numerics.finest_spacing_um``
+    (:func:`sphablate.prediction.refinement_spacings`; an upper bound: the refinement stops where it converges)."""
+    from sphablate.prediction import SPACINGS_UM, column_depth_um, prediction_scene, refinement_spacings
 
     from .plan import PREDICTION
 
@@ -82,7 +82,7 @@ def run_scenes(run) -> list[Scene]:
     if run.kind != PREDICTION:
         return [scene]
     depth = column_depth_um(prediction_scene(scene, SPACINGS_UM[0]))
-    return [prediction_scene(scene, dx, depth) for dx in SPACINGS_UM]
+    return [prediction_scene(scene, dx, depth) for dx in refinement_spacings(scene)]
 
 
 def run_mem_mb(scene) -> int:
