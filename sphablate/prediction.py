@@ -190,7 +190,7 @@ def check_refinement(spacings: list, values: list, tolerance: float,
         error = abs(values[-1] - values[-2]) if len(values) == 2 else math.nan
         return RefinementCheck(False, error, math.nan, "too few", f"{len(values)} spacing(s): three are needed")
     c = convergence(spacings[-3:], values[-3:])
-    v1, v2, v3 = c.values
+    _, v2, v3 = c.values
     spread = max(c.values) - min(c.values)
     allowed = max(tolerance * abs(v3), absolute)
     if c.status == "exact":

@@ -19,9 +19,9 @@ One step from t to t + dt (Zhong et al. 2024, Secs 3.1-3.4):
    over one spacing of material); with the divergence rule (Eq. 13) it is shared
    equally by the column's particles whose div r < 0.8 d (2.4 in 3D). With
    ``phase_explosion_front: held_conduction`` (``held``), T_s is 0.91 T_c in a column from an ejection
-   on, for as long as the surface particle would still gain heat under a surface at 0.91 T_c: its
-   net flux (1 - R) I - L_v mdot - q_loss there times the area plus the conduction power P_i into
-   the particle (the last sweep's, negative while heat flows into the target) is positive (``held``:
+   on, for as long as the surface particle and the next one would still gain heat under a surface at
+   0.91 T_c: the net flux (1 - R) I - L_v mdot - q_loss there times the area plus the two particles'
+   conduction power (the last sweep's, negative while heat flows into the target) is positive (``held``:
    the net flux alone, conduction left out); then the particle's temperature again until the next
    ejection. The removal front's temperature, not the mean of the particle the last ejection exposed.
 4. dt = min(max step, |dT| limit, diffusion limit m_i c_p,i / sum_j c_ij (the
